@@ -1,0 +1,168 @@
+// mmsim command line: run, check, bench. Wiring only; the work is in io/ and solver/.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <regex>
+
+#include "io/run_scene.h"
+#include "io/scene.h"
+#include "io/scene_setup.h"
+#include "solver/errors.h"
+
+using namespace mmsim;
+
+namespace {
+
+struct CommonOptions {
+    std::string scenePath;
+    std::vector<std::string> overrides;
+    std::string backend = "auto";
+    int threads = 0;
+};
+
+void addCommon(CLI::App* cmd, CommonOptions& o) {
+    cmd->add_option("scene", o.scenePath, "scene file (JSON)")->required();
+    cmd->add_option("--set", o.overrides, "override a scene value: dotted.path=value (JSON), repeatable");
+    cmd->add_option("--backend", o.backend, "auto | cpu | cuda (auto takes the GPU when there is one)")
+        ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+    cmd->add_option("--threads", o.threads, "CPU worker threads (0 = all)")->check(CLI::NonNegativeNumber);
+}
+
+void parseFrameRange(const std::string& text, int& first, int& last) {
+    std::smatch m;
+    if (!std::regex_match(text, m, std::regex(R"((\d+)(?:-(\d+))?)")))
+        throw Error(ExitCode::Usage, "--frames " + text + ": expected A-B or A, like 10-20");
+    first = std::stoi(m[1]);
+    last = m[2].matched ? std::stoi(m[2]) : first;
+    if (last < first) throw Error(ExitCode::Usage, "--frames " + text + ": the last frame comes before the first");
+}
+
+std::string megabytes(std::size_t bytes) {
+    char s[32];
+    std::snprintf(s, sizeof s, "%.1f MiB", double(bytes) / (1024.0 * 1024.0));
+    return s;
+}
+
+int cmdCheck(const CommonOptions& o) {
+    const Scene scene = loadScene(o.scenePath, o.overrides);
+    const SimulationSetup setup = buildSetup(scene, Backend::Cpu);
+    nlohmann::json report;
+    report["scene"] = scene.resolved;
+    std::vector<std::string> modules;
+    for (const auto& m : Simulation::makeModules(setup)) modules.push_back(m->name());
+    report["modules"] = modules;
+    report["particles"] = setup.position.size();
+    report["boundary_particles"] = setup.boundaryPosition.size();
+    report["support_radius_m"] = setup.supportRadius;
+    for (std::size_t i = 0; i < scene.materials.size(); ++i)
+        report["speed_of_sound_m_per_s"][scene.materials[i].name] = setup.materials[i].soundSpeed;
+    report["memory_bytes"] = Simulation::estimateBytes(setup);
+    report["memory"] = megabytes(Simulation::estimateBytes(setup));
+    std::cout << report.dump(2) << std::endl;
+    return 0;
+}
+
+int cmdRun(const CommonOptions& o, const std::string& outDir, const std::string& frames) {
+    const Scene scene = loadScene(o.scenePath, o.overrides);
+    RunOptions run;
+    run.backend = resolveBackend(o.backend);
+    run.outputDir = outDir.empty() ? "out/" + scene.name : outDir;
+    if (!frames.empty()) parseFrameRange(frames, run.firstFrame, run.lastFrame);
+    const RunResult r = runScene(scene, run);
+    spdlog::info("done: {} frames written to {}, {} steps, {:.2f} s wall", r.framesWritten, run.outputDir, r.steps,
+                 r.wallSeconds);
+    return 0;
+}
+
+int cmdBench(const CommonOptions& o, int steps, int warmup, bool asJson) {
+    const Scene scene = loadScene(o.scenePath, o.overrides);
+    const Backend backend = resolveBackend(o.backend);
+    Simulation sim(buildSetup(scene, backend));
+    sim.initialize();
+    for (int i = 0; i < warmup; ++i) sim.step(sim.chooseTimeStep());
+    synchronize(backend);
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) sim.step(sim.chooseTimeStep());
+    synchronize(backend);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double msPerStep = 1e3 * seconds / steps;
+    const double particleSteps = double(sim.particles().size()) * steps / seconds;
+    nlohmann::json r{{"scene", scene.name},
+                     {"backend", backendName(backend)},
+                     {"device", deviceName(backend)},
+                     {"particles", sim.particles().size()},
+                     {"boundary_particles", sim.boundaryParticles().size()},
+                     {"steps", steps},
+                     {"ms_per_step", msPerStep},
+                     {"particle_steps_per_s", particleSteps}};
+    if (asJson)
+        std::cout << r.dump() << std::endl;
+    else
+        std::printf("%s  %s  %d particles (+%d boundary)  %.3f ms/step  %.3g particle-steps/s  [%s]\n",
+                    scene.name.c_str(), backendName(backend), sim.particles().size(), sim.boundaryParticles().size(),
+                    msPerStep, particleSteps, deviceName(backend).c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    auto logger = spdlog::stderr_color_mt("mmsim");
+    spdlog::set_default_logger(logger);
+    spdlog::set_pattern("[%H:%M:%S.%e] [%^%l%$] %v");
+
+    CLI::App app{"mmsim: unified SPH solver for solids, sands, liquids and their mixtures"};
+    app.require_subcommand(1);
+    std::string logLevel = "info";
+    app.add_option("--log-level", logLevel, "trace | debug | info | warn | error")
+        ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+
+    CommonOptions runOpts, checkOpts, benchOpts;
+    std::string outDir, frames;
+    CLI::App* run = app.add_subcommand("run", "simulate a scene and write its caches");
+    addCommon(run, runOpts);
+    run->add_option("-o,--output", outDir, "output folder (default out/<scene name>)");
+    run->add_option("--frames", frames, "write only frames A-B (simulates from frame 0)");
+
+    CLI::App* check = app.add_subcommand("check", "validate a scene and print what it resolves to; writes nothing");
+    addCommon(check, checkOpts);
+
+    int benchSteps = 200, benchWarmup = 20;
+    bool benchJson = false;
+    CLI::App* bench = app.add_subcommand("bench", "time solver steps of a scene (no output files)");
+    addCommon(bench, benchOpts);
+    bench->add_option("--steps", benchSteps, "timed steps")->check(CLI::PositiveNumber);
+    bench->add_option("--warmup", benchWarmup, "untimed steps first")->check(CLI::NonNegativeNumber);
+    bench->add_flag("--json", benchJson, "one JSON line on stdout");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : int(ExitCode::Usage);
+    }
+    spdlog::set_level(spdlog::level::from_str(logLevel));
+
+    try {
+        if (*run) {
+            setCpuThreads(runOpts.threads);
+            return cmdRun(runOpts, outDir, frames);
+        }
+        if (*check) return cmdCheck(checkOpts);
+        if (*bench) {
+            setCpuThreads(benchOpts.threads);
+            return cmdBench(benchOpts, benchSteps, benchWarmup, benchJson);
+        }
+    } catch (const Error& e) {
+        spdlog::error("{}", e.what());
+        return int(e.code());
+    } catch (const std::exception& e) {
+        spdlog::error("internal error: {}", e.what());
+        return int(ExitCode::SolverFailure);
+    }
+    return 0;
+}

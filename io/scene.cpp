@@ -1,0 +1,196 @@
+#include "io/scene.h"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "io/json_reader.h"
+#include "solver/errors.h"
+
+namespace mmsim {
+
+namespace {
+using json = nlohmann::json;
+
+const std::vector<std::string> kSides = {"-x", "+x", "-y", "+y", "-z", "+z"};
+
+ShapeConfig readShape(ObjectReader& r) {
+    ShapeConfig s;
+    s.type = r.choice("shape", {"box", "sphere"});
+    if (s.type == "box") {
+        s.min = r.vec3("min");
+        s.max = r.vec3("max");
+        for (int k = 0; k < 3; ++k)
+            if (!(s.max[k] > s.min[k]))
+                sceneError(r.childPath("max"), "must exceed min on every axis (axis " + std::to_string(k) + ": " +
+                                                   std::to_string(s.max[k]) + " <= " + std::to_string(s.min[k]) + ")");
+    } else {
+        s.center = r.vec3("center");
+        s.radius = r.number("radius", Range::positive());
+    }
+    return s;
+}
+
+MaterialConfig readMaterial(const std::string& name, const json& j, const std::string& path, json& out) {
+    ObjectReader r(j, path, out);
+    MaterialConfig m;
+    m.name = name;
+    m.kind = r.choice("kind", {"fluid"});
+    m.density = r.number("density", Range::positive());
+    m.speedOfSound = r.number("speed_of_sound", 0.0, Range::nonNegative());
+    m.artificialViscosity = r.number("artificial_viscosity", 0.05, Range::closed(0.0, 10.0));
+    m.viscosity = r.number("viscosity", 0.0, Range::nonNegative());
+    r.finish();
+    return m;
+}
+
+SimulationConfig readSimulation(const json& j, json& out) {
+    ObjectReader r(j, "simulation", out);
+    SimulationConfig s;
+    s.particleSpacing = r.number("particle_spacing", Range::positive());
+    s.fps = r.number("fps", Range::positive());
+    s.frames = r.integer("frames", Range::closed(0, 1e7));
+    s.supportRatio = r.number("support_ratio", 2.4, Range::closed(1.5, 5.0));
+    s.cfl = r.number("cfl", 0.4, Range{0.0, 1.0, true, false});
+    s.forceFactor = r.number("force_factor", 0.25, Range{0.0, 1.0, true, false});
+    s.dtMax = r.number("dt_max", 1e-3, Range::positive());
+    s.dtMin = r.number("dt_min", 1e-9, Range::positive());
+    if (s.dtMin >= s.dtMax) sceneError("simulation.dt_min", "must be smaller than simulation.dt_max");
+    s.gravity = r.vec3("gravity", Vec3d{0.0, -9.81, 0.0});
+    if (r.has("domain")) {
+        json& d = out["domain"];
+        ObjectReader dr(r.child("domain", json::value_t::object), "simulation.domain", d);
+        s.hasDomain = true;
+        s.domainMin = dr.vec3("min");
+        s.domainMax = dr.vec3("max");
+        for (int k = 0; k < 3; ++k)
+            if (!(s.domainMax[k] > s.domainMin[k])) sceneError("simulation.domain.max", "must exceed min on every axis");
+        dr.finish();
+    }
+    r.finish();
+    return s;
+}
+}  // namespace
+
+Scene parseScene(const json& document) {
+    Scene scene;
+    json& out = scene.resolved;
+    out = json::object();
+    ObjectReader top(document, "", out);
+    scene.name = top.string("name");
+    if (!std::regex_match(scene.name, std::regex("[A-Za-z0-9_.-]+")))
+        sceneError("name", "= \"" + scene.name + "\" must be letters, digits, '_', '.' or '-' (it names the cache files)");
+    scene.simulation = readSimulation(top.child("simulation", json::value_t::object), out["simulation"]);
+
+    const json& materials = top.child("materials", json::value_t::object);
+    if (materials.empty()) sceneError("materials", "must name at least one material");
+    for (auto it = materials.begin(); it != materials.end(); ++it)
+        scene.materials.push_back(readMaterial(it.key(), it.value(), "materials." + it.key(), out["materials"][it.key()]));
+
+    const json& sources = top.child("sources", json::value_t::array);
+    out["sources"] = json::array();
+    for (std::size_t i = 0; i < sources.size(); ++i) {
+        const std::string path = "sources[" + std::to_string(i) + "]";
+        json item = json::object();
+        ObjectReader r(sources[i], path, item);
+        SourceConfig s;
+        s.shape = readShape(r);
+        s.material = r.string("material");
+        auto found = std::find_if(scene.materials.begin(), scene.materials.end(),
+                                  [&](const MaterialConfig& m) { return m.name == s.material; });
+        if (found == scene.materials.end()) {
+            std::string names;
+            for (const auto& m : scene.materials) names += (names.empty() ? "\"" : ", \"") + m.name + "\"";
+            sceneError(path + ".material", "= \"" + s.material + "\" is not a material of this scene (materials: " + names + ")");
+        }
+        s.materialIndex = int(found - scene.materials.begin());
+        s.velocity = r.vec3("velocity", Vec3d{0.0, 0.0, 0.0});
+        r.finish();
+        scene.sources.push_back(s);
+        out["sources"].push_back(item);
+    }
+
+    out["boundaries"] = json::array();
+    if (top.has("boundaries")) {
+        const json& boundaries = top.child("boundaries", json::value_t::array);
+        for (std::size_t i = 0; i < boundaries.size(); ++i) {
+            const std::string path = "boundaries[" + std::to_string(i) + "]";
+            json item = json::object();
+            ObjectReader r(boundaries[i], path, item);
+            BoundaryConfig b;
+            b.shape = readShape(r);
+            b.mode = r.choice("mode", "container", {"container", "solid"});
+            b.openSides = b.mode == "container" ? r.stringList("open", kSides) : std::vector<std::string>{};
+            b.layers = r.integer("layers", 3, Range::closed(1, 10));
+            b.viscosity = r.number("viscosity", 0.0, Range::closed(0.0, 10.0));
+            r.finish();
+            scene.boundaries.push_back(b);
+            out["boundaries"].push_back(item);
+        }
+    } else {
+        top.known("boundaries");
+    }
+
+    json& outputOut = out["output"];
+    if (top.has("output")) {
+        ObjectReader r(top.child("output", json::value_t::object), "output", outputOut);
+        scene.output.particles = r.boolean("particles", true);
+        scene.output.boundary = r.boolean("boundary", false);
+        r.finish();
+    } else {
+        top.known("output");
+        outputOut = json{{"particles", true}, {"boundary", false}};
+    }
+    top.finish();
+    return scene;
+}
+
+void applyOverride(json& document, const std::string& assignment) {
+    const auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw Error(ExitCode::Usage, "--set " + assignment + ": expected path=value, like simulation.fps=30");
+    const std::string path = assignment.substr(0, eq);
+    const std::string text = assignment.substr(eq + 1);
+    json value = json::parse(text, nullptr, false);
+    if (value.is_discarded()) value = text;  // bare words are strings: --set name=test
+
+    json* node = &document;
+    std::stringstream parts(path);
+    std::string part, walked;
+    std::vector<std::string> keys;
+    while (std::getline(parts, part, '.')) keys.push_back(part);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        const std::string& key = keys[k];
+        walked += (walked.empty() ? "" : ".") + key;
+        const bool lastKey = k + 1 == keys.size();
+        if (node->is_array()) {
+            if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos || std::stoul(key) >= node->size())
+                throw Error(ExitCode::Usage, "--set " + path + ": '" + walked + "' is not an element of the array (size " +
+                                                 std::to_string(node->size()) + ")");
+            node = &(*node)[std::stoul(key)];
+        } else {
+            if (!node->is_object()) *node = json::object();
+            node = &(*node)[key];
+        }
+        if (lastKey) *node = value;
+    }
+}
+
+Scene loadScene(const std::string& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path);
+    if (!in) throw Error(ExitCode::MissingInput, path + ": cannot open the scene file");
+    json document;
+    try {
+        document = json::parse(in, nullptr, true, /*ignore_comments=*/true);
+    } catch (const json::parse_error& e) {
+        throw Error(ExitCode::InvalidScene, path + ": not valid JSON: " + e.what());
+    }
+    for (const std::string& o : overrides) applyOverride(document, o);
+    try {
+        return parseScene(document);
+    } catch (const Error& e) {
+        throw Error(e.code(), path + ": " + e.what());
+    }
+}
+
+}  // namespace mmsim

@@ -1,0 +1,82 @@
+#pragma once
+// The scene: typed structs read from the scene JSON (configs/README.md documents every key).
+// Parsing is strict: unknown keys, wrong types and out-of-range values are errors that name
+// the key's JSON path, the value and what is allowed.
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace mmsim {
+
+using Vec3d = std::array<double, 3>;
+
+struct ShapeConfig {
+    std::string type;  // "box" | "sphere"
+    Vec3d min{}, max{};      // box
+    Vec3d center{};          // sphere
+    double radius = 0.0;     // sphere
+};
+
+struct MaterialConfig {
+    std::string name;
+    std::string kind;              // "fluid" (solids come with their module)
+    double density = 0.0;          // rest density rho0, kg/m^3
+    double speedOfSound = 0.0;     // c0, m/s; resolved from the scene when not given
+    double artificialViscosity = 0.0;  // Monaghan alpha
+    double viscosity = 0.0;        // kinematic viscosity nu, m^2/s
+};
+
+struct SourceConfig {
+    ShapeConfig shape;
+    std::string material;
+    int materialIndex = 0;
+    Vec3d velocity{};
+};
+
+struct BoundaryConfig {
+    ShapeConfig shape;
+    std::string mode;                    // "container" (walls around the box) | "solid" (filled)
+    std::vector<std::string> openSides;  // container sides left open: "+x", "-x", "+y", ...
+    int layers = 3;
+    double viscosity = 0.0;              // Monaghan alpha against this boundary; 0 = free slip
+};
+
+struct SimulationConfig {
+    double particleSpacing = 0.0;  // m
+    double fps = 0.0;
+    int frames = 0;
+    double supportRatio = 0.0;  // kernel support H / particle spacing
+    double cfl = 0.0, forceFactor = 0.0, dtMax = 0.0, dtMin = 0.0;
+    Vec3d gravity{};
+    bool hasDomain = false;
+    Vec3d domainMin{}, domainMax{};
+};
+
+struct OutputConfig {
+    bool particles = true;
+    bool boundary = false;
+};
+
+struct Scene {
+    std::string name;
+    SimulationConfig simulation;
+    std::vector<MaterialConfig> materials;  // sorted by name; a particle's material is an index
+    std::vector<SourceConfig> sources;
+    std::vector<BoundaryConfig> boundaries;
+    OutputConfig output;
+    nlohmann::json resolved;  // the scene with every default filled in
+};
+
+/// Parses an already loaded JSON document.
+Scene parseScene(const nlohmann::json& document);
+
+/// Applies one command-line override "dotted.path=value" (value parsed as JSON, or taken as a
+/// string when it is not JSON). Array elements are addressed by index: "sources.0.velocity".
+void applyOverride(nlohmann::json& document, const std::string& assignment);
+
+/// Reads a scene file (exit 66 if missing, 65 if it does not parse), applies the overrides, and
+/// parses it. Error messages start with the file name.
+Scene loadScene(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace mmsim

@@ -1,0 +1,165 @@
+#include "io/scene_setup.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kernels/sph_kernel.h"
+#include "solver/errors.h"
+
+namespace mmsim {
+
+namespace {
+Vec3 toVec3(const Vec3d& v) { return Vec3{float(v[0]), float(v[1]), float(v[2])}; }
+
+/// Index range of lattice points (i + 1/2) dx strictly inside [lo, hi] along one axis.
+void latticeRange(double lo, double hi, double dx, long& first, long& last) {
+    first = long(std::ceil(lo / dx - 0.5 - 1e-9));
+    last = long(std::floor(hi / dx - 0.5 + 1e-9));
+}
+}  // namespace
+
+double latticeKernelSum(double spacing, double supportRadius) {
+    const KernelParams k = makeKernelParams(float(supportRadius));
+    const int n = int(std::ceil(supportRadius / spacing));
+    double sum = 0.0;
+    for (int z = -n; z <= n; ++z)
+        for (int y = -n; y <= n; ++y)
+            for (int x = -n; x <= n; ++x)
+                sum += cubicW(k, float(spacing * std::sqrt(double(x * x + y * y + z * z))));
+    return sum;
+}
+
+std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
+    Vec3d lo = shape.min, hi = shape.max;
+    if (shape.type == "sphere")
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = shape.center[k] - shape.radius;
+            hi[k] = shape.center[k] + shape.radius;
+        }
+    long first[3], last[3];
+    for (int k = 0; k < 3; ++k) latticeRange(lo[k], hi[k], dx, first[k], last[k]);
+    std::vector<Vec3> points;
+    for (long z = first[2]; z <= last[2]; ++z)
+        for (long y = first[1]; y <= last[1]; ++y)
+            for (long x = first[0]; x <= last[0]; ++x) {
+                const Vec3d p{(x + 0.5) * dx, (y + 0.5) * dx, (z + 0.5) * dx};
+                if (shape.type == "sphere") {
+                    const double r2 = (p[0] - shape.center[0]) * (p[0] - shape.center[0]) +
+                                      (p[1] - shape.center[1]) * (p[1] - shape.center[1]) +
+                                      (p[2] - shape.center[2]) * (p[2] - shape.center[2]);
+                    if (r2 > shape.radius * shape.radius) continue;
+                }
+                points.push_back(toVec3(p));
+            }
+    return points;
+}
+
+std::vector<Vec3> sampleBoundary(const BoundaryConfig& b, double dx) {
+    if (b.mode == "solid") return sampleShape(b.shape, dx);
+    if (b.shape.type != "box") throw Error(ExitCode::InvalidScene, "boundaries: a container must be a box");
+    // The container's walls are the lattice layers just outside the box, so that boundary and
+    // fluid particles form one continuous lattice at the wall.
+    long first[3], last[3];
+    for (int k = 0; k < 3; ++k) latticeRange(b.shape.min[k], b.shape.max[k], dx, first[k], last[k]);
+    const char* axes = "xyz";
+    long lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+        const bool openLow = std::count(b.openSides.begin(), b.openSides.end(), std::string("-") + axes[k]) > 0;
+        const bool openHigh = std::count(b.openSides.begin(), b.openSides.end(), std::string("+") + axes[k]) > 0;
+        lo[k] = openLow ? first[k] : first[k] - b.layers;
+        hi[k] = openHigh ? last[k] : last[k] + b.layers;
+    }
+    std::vector<Vec3> points;
+    for (long z = lo[2]; z <= hi[2]; ++z)
+        for (long y = lo[1]; y <= hi[1]; ++y)
+            for (long x = lo[0]; x <= hi[0]; ++x) {
+                const bool inside = x >= first[0] && x <= last[0] && y >= first[1] && y <= last[1] &&
+                                    z >= first[2] && z <= last[2];
+                if (!inside) points.push_back(Vec3{float((x + 0.5) * dx), float((y + 0.5) * dx), float((z + 0.5) * dx)});
+            }
+    return points;
+}
+
+SimulationSetup buildSetup(const Scene& scene, Backend backend) {
+    const SimulationConfig& sim = scene.simulation;
+    SimulationSetup s;
+    s.backend = backend;
+    s.particleSpacing = float(sim.particleSpacing);
+    s.supportRadius = float(sim.supportRatio * sim.particleSpacing);
+    s.gravity = toVec3(sim.gravity);
+    s.timeStep.cfl = float(sim.cfl);
+    s.timeStep.forceFactor = float(sim.forceFactor);
+    s.timeStep.dtMax = float(sim.dtMax);
+    s.timeStep.dtMin = float(sim.dtMin);
+
+    // Mass and boundary volume from the lattice's own kernel sum: a lattice particle at rest
+    // then sums to exactly rho0, so a scene starts without a pressure jolt.
+    const double numberDensity = latticeKernelSum(sim.particleSpacing, s.supportRadius);
+    const float latticeVolume = float(1.0 / numberDensity);
+
+    for (const SourceConfig& src : scene.sources) {
+        const std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing);
+        const float mass = float(scene.materials[std::size_t(src.materialIndex)].density) * latticeVolume;
+        for (const Vec3& p : pts) {
+            s.position.push_back(p);
+            s.velocity.push_back(toVec3(src.velocity));
+            s.mass.push_back(mass);
+            s.material.push_back(uint32_t(src.materialIndex));
+        }
+    }
+    for (const BoundaryConfig& b : scene.boundaries) {
+        const std::vector<Vec3> pts = sampleBoundary(b, sim.particleSpacing);
+        s.boundaryPosition.insert(s.boundaryPosition.end(), pts.begin(), pts.end());
+        s.boundaryVolume.insert(s.boundaryVolume.end(), pts.size(), latticeVolume);
+        s.boundaryViscosity.insert(s.boundaryViscosity.end(), pts.size(), float(b.viscosity));
+    }
+
+    // Bounds of everything, for the domain and for the speed of sound.
+    Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+    auto grow = [&](const Vec3& p) {
+        lo = Vec3{std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+        hi = Vec3{std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+    };
+    for (const Vec3& p : s.position) grow(p);
+    for (const Vec3& p : s.boundaryPosition) grow(p);
+    if (sim.hasDomain) {
+        s.domainLower = toVec3(sim.domainMin);
+        s.domainUpper = toVec3(sim.domainMax);
+    } else if (!s.position.empty() || !s.boundaryPosition.empty()) {
+        // A margin of two cells; particles that leave the domain are still found (clamped cells).
+        const float m = 2.0f * s.supportRadius;
+        s.domainLower = lo - Vec3{m, m, m};
+        s.domainUpper = hi + Vec3{m, m, m};
+    } else {
+        s.domainLower = Vec3{0, 0, 0};
+        s.domainUpper = Vec3{1, 1, 1};
+    }
+
+    // c0 about 10 x the largest expected speed (model.md section 1): free fall over the scene's
+    // height along gravity, or the fastest initial velocity.
+    const float g = length(s.gravity);
+    float fall = 0.0f, fastest = 0.0f;
+    if (g > 0.0f && !s.position.empty()) {
+        const Vec3 down = (1.0f / g) * s.gravity;
+        float top = 1e30f, bottom = -1e30f;
+        for (const Vec3& p : s.position) top = std::min(top, dot(p, down)), bottom = std::max(bottom, dot(p, down));
+        for (const Vec3& p : s.boundaryPosition) bottom = std::max(bottom, dot(p, down));
+        fall = std::sqrt(2.0f * g * std::max(0.0f, bottom - top));
+    }
+    for (const Vec3& v : s.velocity) fastest = std::max(fastest, length(v));
+    const float expected = std::max({fall, fastest, 0.1f});
+
+    for (const MaterialConfig& m : scene.materials) {
+        FluidMaterial f{};
+        f.restDensity = float(m.density);
+        f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : 10.0f * expected;
+        f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / 7.0f;
+        f.artificialViscosity = float(m.artificialViscosity);
+        f.kinematicViscosity = float(m.viscosity);
+        f.clampNegativePressure = m.kind == "fluid" ? 1 : 0;
+        s.materials.push_back(f);
+    }
+    return s;
+}
+
+}  // namespace mmsim

@@ -1,0 +1,39 @@
+#pragma once
+// The launch seam: parallelFor(backend, name, n, f) runs f(i) for i in [0, n) on CPU threads or
+// as a CUDA kernel. Physics never knows where it runs. Files that launch are compiled by nvcc
+// when CUDA is on (see DEVICE_SOURCES in CMakeLists.txt), so that the kernel below is
+// instantiated for each f; with g++ the CUDA branch reports that the build has no CUDA.
+// f must capture by value only (device pointers and POD parameter structs; never `this`).
+#include "solver/backend.h"
+
+namespace mmsim {
+
+#if defined(__CUDACC__)
+namespace detail {
+template <class F>
+__global__ void parallelForKernel(int n, F f) {
+    const int i = int(blockIdx.x * blockDim.x + threadIdx.x);
+    if (i < n) f(i);
+}
+}  // namespace detail
+#endif
+
+template <class F>
+void parallelFor(Backend backend, const char* name, int n, F f) {
+    if (n <= 0) return;
+    if (backend == Backend::Cuda) {
+#if defined(__CUDACC__)
+        constexpr int block = 256;
+        detail::parallelForKernel<<<(n + block - 1) / block, block>>>(n, f);
+        detail::checkCudaLaunch(name);
+#else
+        detail::cudaNotCompiled(name);
+#endif
+    } else {
+        detail::cpuParallelFor(n, [&f](int begin, int end) {
+            for (int i = begin; i < end; ++i) f(i);
+        });
+    }
+}
+
+}  // namespace mmsim

@@ -1,0 +1,60 @@
+#include "solver/neighbour_grid.h"
+
+#include <cmath>
+#include <string>
+
+#include "solver/errors.h"
+#include "solver/launch.h"
+
+namespace mmsim {
+
+NeighbourGrid::NeighbourGrid(Backend backend, Vec3 lower, Vec3 upper, float cellSize)
+    : backend_(backend), origin_(lower), cellSize_(cellSize), cellStart_(backend, 0), cellEnd_(backend, 0),
+      keys_(backend, 0), order_(backend, 0) {
+    auto cells = [&](float lo, float hi) { return std::max(1, int(std::ceil((hi - lo) / cellSize))); };
+    dims_ = Int3{cells(lower.x, upper.x), cells(lower.y, upper.y), cells(lower.z, upper.z)};
+    const long long n = cellCount();
+    if (n > (1ll << 31))
+        throw Error(ExitCode::InvalidScene, "the domain holds " + std::to_string(n) +
+                                                " neighbour cells; at most 2^31 are allowed (shrink the domain "
+                                                "or increase simulation.particle_spacing)");
+    cellStart_.resize(std::size_t(n));
+    cellEnd_.resize(std::size_t(n));
+}
+
+GridView NeighbourGrid::view() const {
+    return GridView{origin_, 1.0f / cellSize_, dims_, cellStart_.data(), cellEnd_.data()};
+}
+
+void NeighbourGrid::sortAndBuild(ParticleStore& store) {
+    const int n = store.size();
+    if (keys_.size() < std::size_t(n)) {
+        keys_.resize(std::size_t(store.capacity()));
+        order_.resize(std::size_t(store.capacity()));
+    }
+    const GridView g = view();
+    const Vec3* x = store.get<Vec3>(field::position);
+    uint32_t* keys = keys_.data();
+    uint32_t* order = order_.data();
+    parallelFor(backend_, "grid_keys", n, MM_DEVICE_LAMBDA(int i) {
+        keys[i] = cellSortKey(g, cellOf(g, x[i]));
+        order[i] = uint32_t(i);
+    });
+    sortPairs(backend_, keys, order, n);
+    store.permute(order);
+
+    // Cell ranges: a particle that starts (ends) a run of equal cells marks its cell's start
+    // (end). Empty cells keep start == end == 0.
+    cellStart_.zero();
+    cellEnd_.zero();
+    const Vec3* xs = store.get<Vec3>(field::position);
+    uint32_t* start = cellStart_.data();
+    uint32_t* end = cellEnd_.data();
+    parallelFor(backend_, "grid_ranges", n, MM_DEVICE_LAMBDA(int i) {
+        const uint32_t c = linearCell(g, cellOf(g, xs[i]));
+        if (i == 0 || linearCell(g, cellOf(g, xs[i - 1])) != c) start[c] = uint32_t(i);
+        if (i == n - 1 || linearCell(g, cellOf(g, xs[i + 1])) != c) end[c] = uint32_t(i + 1);
+    });
+}
+
+}  // namespace mmsim

@@ -1,0 +1,96 @@
+#pragma once
+// Structure-of-arrays particle store. Each field is an array of 4-byte words (float or uint32,
+// 1 or more components per particle), allocated only when a module asks for it, in the memory
+// of the run's backend. Capacity is kept apart from size so that emitters can add particles
+// without reallocating every step. Reordering (the neighbour sort) gathers every field at once,
+// so a module's own fields follow the particles without the module knowing.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "kernels/vec3.h"
+#include "solver/device_buffer.h"
+
+namespace mmsim {
+
+enum class FieldType { Float32, UInt32 };
+
+struct FieldSpec {
+    std::string name;
+    FieldType type;
+    int components;           // 4-byte words per particle
+    std::string units;        // SI, as written into caches ("m", "m/s", "kg/m^3", "1")
+    std::string description;  // one line, written into caches
+};
+
+/// Names of the fields every scene has.
+namespace field {
+inline const char* const position = "position";
+inline const char* const velocity = "velocity";
+inline const char* const acceleration = "acceleration";
+inline const char* const density = "density";
+inline const char* const pressure = "pressure";
+inline const char* const mass = "mass";
+inline const char* const id = "id";
+inline const char* const material = "material";
+}  // namespace field
+
+/// The core fields; modules add theirs.
+std::vector<FieldSpec> coreFieldSpecs();
+
+class ParticleStore {
+public:
+    explicit ParticleStore(Backend backend) : backend_(backend) {}
+
+    Backend backend() const { return backend_; }
+    int size() const { return size_; }
+    int capacity() const { return capacity_; }
+
+    /// Adds a field (idempotent for an identical spec).
+    void addField(const FieldSpec& spec);
+    bool has(const std::string& name) const { return fields_.count(name) != 0; }
+    const FieldSpec& spec(const std::string& name) const;
+    std::vector<FieldSpec> specs() const;
+    /// Bytes per particle of the declared fields, for memory estimates.
+    std::size_t bytesPerParticle() const;
+
+    /// Sets the particle count, growing capacity (1.5x) if needed; existing values are kept.
+    void resize(int count);
+
+    /// Typed view of a field. T must be as wide as the field's components (float, Vec3, ...).
+    template <class T>
+    T* get(const std::string& name) {
+        checkWidth(name, sizeof(T));
+        return reinterpret_cast<T*>(fields_.at(name).data.data());
+    }
+    template <class T>
+    const T* get(const std::string& name) const {
+        checkWidth(name, sizeof(T));
+        return reinterpret_cast<const T*>(fields_.at(name).data.data());
+    }
+
+    /// field[i] = field[permutation[i]] for every field, i < size().
+    void permute(const uint32_t* permutation);
+
+    /// Whole-field transfers of the first size() particles, as raw words.
+    void uploadWords(const std::string& name, const std::vector<uint32_t>& words);
+    std::vector<uint32_t> downloadWords(const std::string& name) const;
+    std::vector<float> downloadFloats(const std::string& name) const;
+    void uploadFloats(const std::string& name, const std::vector<float>& values);
+
+private:
+    struct Field {
+        FieldSpec spec;
+        DeviceArray<uint32_t> data;
+    };
+    void checkWidth(const std::string& name, std::size_t bytes) const;
+
+    Backend backend_;
+    int size_ = 0;
+    int capacity_ = 0;
+    std::map<std::string, Field> fields_;
+    DeviceArray<uint32_t> scratch_;  // gather target, swapped with each field in turn
+};
+
+}  // namespace mmsim

@@ -1,0 +1,193 @@
+#include "solver/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "kernels/integrate.h"
+#include "solver/errors.h"
+#include "solver/launch.h"
+#include "solver/wcsph_module.h"
+
+namespace mmsim {
+
+namespace field_boundary {
+inline const char* const volume = "volume";
+inline const char* const viscosity = "viscosity";
+}  // namespace field_boundary
+
+Simulation::Simulation(const SimulationSetup& s)
+    : backend_(s.backend), kernel_(makeKernelParams(s.supportRadius)), gravity_(s.gravity), limits_(s.timeStep),
+      particles_(s.backend), boundary_(s.backend),
+      grid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius),
+      boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), speed_(s.backend, 0),
+      accel_(s.backend, 0) {
+    for (const FluidMaterial& m : s.materials) maxSoundSpeed_ = std::max(maxSoundSpeed_, m.soundSpeed);
+    modules_ = makeModules(s);
+
+    for (const FieldSpec& f : coreFieldSpecs()) particles_.addField(f);
+    for (const auto& m : modules_)
+        for (const FieldSpec& f : m->fields()) particles_.addField(f);
+
+    const int n = int(s.position.size());
+    particles_.resize(n);
+    auto words = [](const auto& v) {
+        std::vector<uint32_t> w(v.size() * sizeof(v[0]) / 4);
+        std::memcpy(w.data(), v.data(), w.size() * 4);
+        return w;
+    };
+    std::vector<uint32_t> ids(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) ids[std::size_t(i)] = uint32_t(i);
+    particles_.uploadWords(field::position, words(s.position));
+    particles_.uploadWords(field::velocity, words(s.velocity));
+    particles_.uploadWords(field::acceleration, std::vector<uint32_t>(std::size_t(n) * 3, 0u));
+    particles_.uploadWords(field::density, std::vector<uint32_t>(std::size_t(n), 0u));
+    particles_.uploadWords(field::pressure, std::vector<uint32_t>(std::size_t(n), 0u));
+    particles_.uploadWords(field::mass, words(s.mass));
+    particles_.uploadWords(field::id, ids);
+    particles_.uploadWords(field::material, s.material);
+
+    boundary_.addField({field::position, FieldType::Float32, 3, "m", "boundary particle centre"});
+    boundary_.addField({field_boundary::volume, FieldType::Float32, 1, "m^3", "boundary particle volume"});
+    boundary_.addField({field_boundary::viscosity, FieldType::Float32, 1, "1", "artificial viscosity against the wall"});
+    boundary_.resize(int(s.boundaryPosition.size()));
+    boundary_.uploadWords(field::position, words(s.boundaryPosition));
+    boundary_.uploadWords(field_boundary::volume, words(s.boundaryVolume));
+    boundary_.uploadWords(field_boundary::viscosity, words(s.boundaryViscosity));
+}
+
+std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSetup& s) {
+    std::vector<std::unique_ptr<Module>> modules;
+    modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials));
+    return modules;
+}
+
+std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
+    std::size_t wordsPerParticle = 0;
+    for (const FieldSpec& f : coreFieldSpecs()) wordsPerParticle += std::size_t(f.components);
+    SimulationSetup cpu = s;
+    cpu.backend = Backend::Cpu;  // module constructors may allocate; keep that off the GPU
+    for (const auto& m : makeModules(cpu))
+        for (const FieldSpec& f : m->fields()) wordsPerParticle += std::size_t(f.components);
+    // + 3 words of permute scratch, 2 of sort keys, 2 of time-step norms.
+    const std::size_t particleBytes = s.position.size() * (wordsPerParticle + 7) * 4;
+    const std::size_t boundaryBytes = s.boundaryPosition.size() * (5 + 3 + 2) * 4;
+    const double cell = s.supportRadius;
+    const double cells = std::ceil((s.domainUpper.x - s.domainLower.x) / cell) *
+                         std::ceil((s.domainUpper.y - s.domainLower.y) / cell) *
+                         std::ceil((s.domainUpper.z - s.domainLower.z) / cell);
+    return particleBytes + boundaryBytes + std::size_t(2.0 * cells * 8.0);
+}
+
+std::vector<std::string> Simulation::moduleNames() const {
+    std::vector<std::string> names;
+    for (const auto& m : modules_) names.push_back(m->name());
+    return names;
+}
+
+StepContext Simulation::context(float dt) {
+    BoundaryView b{};
+    b.count = boundary_.size();
+    if (b.count > 0) {
+        b.position = boundary_.get<Vec3>(field::position);
+        b.volume = boundary_.get<float>(field_boundary::volume);
+        b.viscosity = boundary_.get<float>(field_boundary::viscosity);
+    }
+    b.grid = boundaryGrid_.view();
+    return StepContext{backend_, particles_, grid_.view(), b, kernel_, gravity_, time_ + dt, dt};
+}
+
+void Simulation::computeForces(StepContext& ctx) {
+    for (auto& m : modules_) m->computeState(ctx);
+    for (auto& m : modules_) m->addForces(ctx);
+}
+
+void Simulation::initialize() {
+    if (boundary_.size() > 0) boundaryGrid_.sortAndBuild(boundary_);
+    grid_.sortAndBuild(particles_);
+    StepContext ctx = context(0.0f);
+    computeForces(ctx);
+}
+
+float Simulation::chooseTimeStep() {
+    const int n = particles_.size();
+    if (speed_.size() < std::size_t(n)) {
+        speed_.resize(std::size_t(particles_.capacity()));
+        accel_.resize(std::size_t(particles_.capacity()));
+    }
+    const Vec3* v = particles_.get<Vec3>(field::velocity);
+    const Vec3* a = particles_.get<Vec3>(field::acceleration);
+    float* speed = speed_.data();
+    float* accel = accel_.data();
+    parallelFor(backend_, "timestep_norms", n, MM_DEVICE_LAMBDA(int i) {
+        // Non-finite values become +inf so that the max reduction cannot drop them.
+        const float s = length(v[i]), g = length(a[i]);
+        speed[i] = isFinite(s) ? s : INFINITY;
+        accel[i] = isFinite(g) ? g : INFINITY;
+    });
+    const float vmax = std::max(0.0f, reduceMax(backend_, speed, n));
+    const float amax = std::max(0.0f, reduceMax(backend_, accel, n));
+    if (!std::isfinite(vmax) || !std::isfinite(amax)) {
+        std::ostringstream msg;
+        msg << "numerical failure at t = " << time_ << " s: a particle has a non-finite "
+            << (std::isfinite(vmax) ? "acceleration" : "velocity");
+        throw Error(ExitCode::SolverFailure, msg.str());
+    }
+    const float h = 0.5f * kernel_.H;
+    float dt = limits_.dtMax;
+    dt = std::min(dt, limits_.cfl * h / (maxSoundSpeed_ + vmax));
+    if (amax > 0.0f) dt = std::min(dt, limits_.forceFactor * std::sqrt(h / amax));
+    const StepContext ctx = context(0.0f);
+    for (const auto& m : modules_) dt = std::min(dt, m->maxTimeStep(ctx));
+    if (dt < limits_.dtMin) {
+        std::ostringstream msg;
+        msg << "numerical failure at t = " << time_ << " s: the time step collapsed to " << dt
+            << " s (floor simulation.dt_min = " << limits_.dtMin << " s); largest speed " << vmax
+            << " m/s, largest acceleration " << amax << " m/s^2";
+        throw Error(ExitCode::SolverFailure, msg.str());
+    }
+    return dt;
+}
+
+void Simulation::step(float dt) {
+    const int n = particles_.size();
+    Vec3* v = particles_.get<Vec3>(field::velocity);
+    const Vec3* a = particles_.get<Vec3>(field::acceleration);
+    Vec3* x = particles_.get<Vec3>(field::position);
+    parallelFor(backend_, "kick_drift", n, MM_DEVICE_LAMBDA(int i) {
+        halfKick(i, v, a, dt);
+        drift(i, x, v, dt);
+    });
+    grid_.sortAndBuild(particles_);
+    StepContext ctx = context(dt);
+    computeForces(ctx);
+    Vec3* v2 = particles_.get<Vec3>(field::velocity);
+    const Vec3* a2 = particles_.get<Vec3>(field::acceleration);
+    parallelFor(backend_, "kick", n, MM_DEVICE_LAMBDA(int i) { halfKick(i, v2, a2, dt); });
+    for (auto& m : modules_) m->endStep(ctx);
+
+    time_ += dt;
+    stats_.dtMin = stats_.steps == 0 ? dt : std::min(stats_.dtMin, double(dt));
+    stats_.dtMax = std::max(stats_.dtMax, double(dt));
+    stats_.dtSum += dt;
+    ++stats_.steps;
+}
+
+void Simulation::advanceTo(double t) {
+    while (time_ < t) {
+        const double remaining = t - time_;
+        double dt = chooseTimeStep();
+        // Land on t exactly: take the remainder when it fits, and split the last two steps
+        // evenly rather than leave a sliver of a step at the end.
+        const bool last = remaining <= dt * (1.0 + 1e-6);
+        if (last)
+            dt = remaining;
+        else if (remaining < 2.0 * dt)
+            dt = 0.5 * remaining;
+        step(float(dt));
+        if (last) time_ = t;  // no rounding drift between frames
+    }
+}
+
+}  // namespace mmsim

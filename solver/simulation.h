@@ -1,0 +1,90 @@
+#pragma once
+// The step loop: kick-drift-kick leapfrog, the neighbour sort, the modules in order, the
+// adaptive time step, and advancing to exact frame times. Knows nothing of JSON or files: it is
+// built from a SimulationSetup (io/scene_setup.cpp makes one from a scene).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solver/module.h"
+#include "solver/neighbour_grid.h"
+
+namespace mmsim {
+
+/// Limits of the adaptive time step (model.md section 1).
+struct TimeStepLimits {
+    float cfl = 0.4f;          // dt <= cfl * h / (c_max + |u|_max)
+    float forceFactor = 0.25f; // dt <= forceFactor * sqrt(h / |a|_max)
+    float dtMax = 1e-3f;       // s
+    float dtMin = 1e-9f;       // s; a step below this is a numerical failure
+};
+
+/// Everything the solver needs, in SI units, already sampled into particles.
+struct SimulationSetup {
+    Backend backend = Backend::Cpu;
+    float particleSpacing = 0.0f;
+    float supportRadius = 0.0f;  // H
+    Vec3 gravity{0.0f, -9.81f, 0.0f};
+    Vec3 domainLower{}, domainUpper{};
+    TimeStepLimits timeStep;
+    std::vector<FluidMaterial> materials;
+
+    // Simulated particles.
+    std::vector<Vec3> position, velocity;
+    std::vector<float> mass;
+    std::vector<uint32_t> material;
+
+    // Static boundary particles.
+    std::vector<Vec3> boundaryPosition;
+    std::vector<float> boundaryVolume, boundaryViscosity;
+};
+
+struct StepStats {
+    long long steps = 0;
+    double dtMin = 0.0, dtMax = 0.0, dtSum = 0.0;
+};
+
+class Simulation {
+public:
+    explicit Simulation(const SimulationSetup& setup);
+
+    /// Densities and accelerations of the initial state (the first half kick needs a).
+    void initialize();
+    /// The step the limits allow now.
+    float chooseTimeStep();
+    void step(float dt);
+    /// Steps until time() == t exactly; the last steps are shortened to land on t.
+    void advanceTo(double t);
+
+    double time() const { return time_; }
+    const StepStats& stats() const { return stats_; }
+    ParticleStore& particles() { return particles_; }
+    const ParticleStore& particles() const { return particles_; }
+    const ParticleStore& boundaryParticles() const { return boundary_; }
+    Backend backend() const { return backend_; }
+    std::vector<std::string> moduleNames() const;
+    float maxSoundSpeed() const { return maxSoundSpeed_; }
+
+    /// The modules a setup turns on, in step order.
+    static std::vector<std::unique_ptr<Module>> makeModules(const SimulationSetup& setup);
+    /// Device memory a run of this setup takes: particle fields, boundary, grids, scratch.
+    static std::size_t estimateBytes(const SimulationSetup& setup);
+
+private:
+    StepContext context(float dt);
+    void computeForces(StepContext& ctx);
+
+    Backend backend_;
+    KernelParams kernel_;
+    Vec3 gravity_;
+    TimeStepLimits limits_;
+    float maxSoundSpeed_ = 0.0f;
+    ParticleStore particles_, boundary_;
+    NeighbourGrid grid_, boundaryGrid_;
+    std::vector<std::unique_ptr<Module>> modules_;
+    DeviceArray<float> speed_, accel_;  // time-step reduction inputs
+    double time_ = 0.0;
+    StepStats stats_;
+};
+
+}  // namespace mmsim

@@ -1,0 +1,29 @@
+add_executable(mmsim_tests
+  main.cpp
+  sph_kernel_test.cpp
+  neighbour_grid_test.cpp
+  scene_test.cpp
+  particle_frame_test.cpp
+  hydrostatic_test.cpp
+  dam_break_test.cpp
+  gpu_parity_test.cpp
+  neighbour_probe.cpp
+)
+target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)
+# neighbour_probe.cpp launches a pair loop on either backend, so nvcc compiles it when CUDA is on.
+if(MMSIM_HAVE_CUDA)
+  set_source_files_properties(neighbour_probe.cpp PROPERTIES LANGUAGE CUDA)
+  target_compile_options(mmsim_tests PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda>)
+endif()
+
+# One ctest entry per group, by Catch2 tag. [gpu] tests need a CUDA device: label gpu, so that
+# machines without one run `ctest -LE gpu` (scripts/test.sh chooses).
+foreach(group unit io validation)
+  add_test(NAME ${group} COMMAND mmsim_tests "[${group}]")
+  set_tests_properties(${group} PROPERTIES LABELS ${group})
+endforeach()
+add_test(NAME gpu_parity COMMAND mmsim_tests "[gpu]")
+set_tests_properties(gpu_parity PROPERTIES LABELS gpu)
+
+add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli PROPERTIES LABELS io)

@@ -1,0 +1,114 @@
+// The smoothing kernels on lattices (the SPlisHSPlasH KernelTests pattern): normalisation,
+// symmetry, positivity, compact support, and gradients that match finite differences and
+// reproduce the identity  sum_j V_j (x_j - x_i) (x) grad W_ij = I.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "io/scene_setup.h"
+#include "kernels/sph_kernel.h"
+
+using namespace mmsim;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Sums f over a cubic lattice of spacing dx centred on the origin, out to the support.
+template <class F>
+void forLattice(double dx, double H, F f) {
+    const int n = int(std::ceil(H / dx)) + 1;
+    for (int z = -n; z <= n; ++z)
+        for (int y = -n; y <= n; ++y)
+            for (int x = -n; x <= n; ++x) f(Vec3{float(x * dx), float(y * dx), float(z * dx)});
+}
+}  // namespace
+
+TEST_CASE("cubic spline integrates to one", "[unit][kernel]") {
+    const float H = 0.1f;
+    const KernelParams k = makeKernelParams(H);
+    // A fine lattice approximates the integral; the quadrature error falls as dx^2 and is
+    // below 1e-4 at dx = H / 20.
+    const double dx = H / 20.0;
+    double sum = 0.0;
+    forLattice(dx, H, [&](Vec3 x) { sum += cubicW(k, length(x)) * dx * dx * dx; });
+    CHECK(sum == Approx(1.0).margin(1e-4));
+
+    // At the solver's spacing (H = 2.4 dx) the lattice sum is what calibrates particle masses:
+    // it stays within 1 % of the continuous value.
+    const double coarse = H / 2.4;
+    CHECK(latticeKernelSum(coarse, H) * coarse * coarse * coarse == Approx(1.0).epsilon(0.01));
+}
+
+TEST_CASE("kernel values: symmetric, positive, compact, continuous", "[unit][kernel]") {
+    const KernelParams k = makeKernelParams(1.0f);
+    for (float r = 0.0f; r < 1.2f; r += 0.01f) {
+        CHECK(cubicW(k, r) >= 0.0f);
+        if (r >= 1.0f) CHECK(cubicW(k, r) == 0.0f);
+    }
+    // Continuity of value and slope at q = 1/2, where the two pieces meet.
+    // (The two samples are 2e-4 apart on a slope of about -6 sigma / 4: 1.2e-3 relative.)
+    CHECK(cubicW(k, 0.5f - 1e-4f) == Approx(cubicW(k, 0.5f + 1e-4f)).epsilon(2e-3));
+    CHECK(cubicDWdr(k, 0.5f - 1e-4f) == Approx(cubicDWdr(k, 0.5f + 1e-4f)).epsilon(1e-3));
+    CHECK(cubicW(k, 0.0f) == Approx(8.0 / kPi));
+    // Spiky kernel normalisation, in closed form: 15 / (pi H^6) * 4 pi * H^6 / 60 = 1.
+    double spiky = 0.0;
+    const int steps = 20000;
+    for (int s = 0; s < steps; ++s) {
+        const double r = (s + 0.5) / steps;
+        spiky += spikyW(k, float(r)) * 4.0 * kPi * r * r / steps;
+    }
+    CHECK(spiky == Approx(1.0).epsilon(1e-4));
+}
+
+TEST_CASE("kernel gradients match finite differences and are antisymmetric", "[unit][kernel]") {
+    const KernelParams k = makeKernelParams(0.5f);
+    const Vec3 dirs[] = {{1, 0, 0}, {0.3f, -0.8f, 0.52f}, {-0.6f, 0.0f, 0.8f}};
+    for (Vec3 d : dirs) {
+        d = (1.0f / length(d)) * d;
+        for (float r = 0.02f; r < 0.5f; r += 0.037f) {
+            const Vec3 x = r * d;
+            const Vec3 g = cubicGradW(k, x, r);
+            const Vec3 gm = cubicGradW(k, -x, r);
+            CHECK(g.x == Approx(-gm.x).margin(1e-6));
+            CHECK(g.y == Approx(-gm.y).margin(1e-6));
+            CHECK(g.z == Approx(-gm.z).margin(1e-6));
+            // Central difference of W along the direction (double precision reference).
+            const float e = 1e-3f;
+            const double fd = (double(cubicW(k, r + e)) - double(cubicW(k, r - e))) / (2.0 * e);
+            CHECK(dot(g, d) == Approx(fd).margin(2e-3 * std::fabs(k.cubicSigma * k.invH)));
+            const Vec3 gs = spikyGradW(k, x, r);
+            const double fds = (double(spikyW(k, r + e)) - double(spikyW(k, r - e))) / (2.0 * e);
+            CHECK(dot(gs, d) == Approx(fds).epsilon(2e-3));
+        }
+    }
+    CHECK(length(cubicGradW(k, Vec3{0, 0, 0}, 0.0f)) == 0.0f);
+}
+
+TEST_CASE("gradient consistency on a lattice: sum V (x_j - x_i) grad W = I", "[unit][kernel]") {
+    // The first-moment identity behind every SPH velocity gradient (paper equation 26). On a
+    // regular lattice it holds to the lattice error of the kernel: at the solver's H = 2.4 dx
+    // about 3 % for the cubic spline and 6 % for the spiky gradient (which is why velocity
+    // gradients are normalised by this matrix where accuracy matters), under 1 % at H = 4 dx.
+    for (double ratio : {2.4, 4.0}) {
+        const double dx = 0.01, H = ratio * dx;
+        const KernelParams k = makeKernelParams(float(H));
+        double m[3][3] = {{0}}, ms[3][3] = {{0}};
+        const double V = dx * dx * dx;
+        forLattice(dx, H, [&](Vec3 xj) {
+            const Vec3 xij = -xj;  // particle i at the origin
+            const float r = length(xij);
+            const Vec3 g = cubicGradW(k, xij, r), gs = spikyGradW(k, xij, r);
+            const float xa[3] = {xj.x, xj.y, xj.z}, ga[3] = {g.x, g.y, g.z}, gsa[3] = {gs.x, gs.y, gs.z};
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) {
+                    m[a][b] += V * xa[a] * ga[b];
+                    ms[a][b] += V * xa[a] * gsa[b];
+                }
+        });
+        const double tol = ratio < 3.0 ? 0.04 : 0.01, tolSpiky = ratio < 3.0 ? 0.07 : 0.01;
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) {
+                CHECK(m[a][b] == Approx(a == b ? 1.0 : 0.0).margin(tol));
+                CHECK(ms[a][b] == Approx(a == b ? 1.0 : 0.0).margin(tolSpiky));
+            }
+    }
+}
