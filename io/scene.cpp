@@ -50,12 +50,13 @@ SimulationConfig readSimulation(const json& j, json& out) {
     s.particleSpacing = r.number("particle_spacing", Range::positive());
     s.fps = r.number("fps", Range::positive());
     s.frames = r.integer("frames", Range::closed(0, 1e7));
-    s.supportRatio = r.number("support_ratio", 2.4, Range::closed(1.5, 5.0));
+    s.supportRatio = r.number("support_ratio", 2.6, Range::closed(1.5, 5.0));
     s.cfl = r.number("cfl", 0.4, Range{0.0, 1.0, true, false});
     s.forceFactor = r.number("force_factor", 0.25, Range{0.0, 1.0, true, false});
     s.dtMax = r.number("dt_max", 1e-3, Range::positive());
     s.dtMin = r.number("dt_min", 1e-9, Range::positive());
     if (s.dtMin >= s.dtMax) sceneError("simulation.dt_min", "must be smaller than simulation.dt_max");
+    s.deltaSph = r.number("delta_sph", 0.1, Range::closed(0.0, 1.0));
     s.gravity = r.vec3("gravity", Vec3d{0.0, -9.81, 0.0});
     if (r.has("domain")) {
         json& d = out["domain"];
@@ -105,6 +106,7 @@ Scene parseScene(const json& document) {
         }
         s.materialIndex = int(found - scene.materials.begin());
         s.velocity = r.vec3("velocity", Vec3d{0.0, 0.0, 0.0});
+        s.hydrostatic = r.choice("initial_pressure", "zero", {"zero", "hydrostatic"}) == "hydrostatic";
         r.finish();
         scene.sources.push_back(s);
         out["sources"].push_back(item);

@@ -32,6 +32,7 @@ struct SourceConfig {
     std::string material;
     int materialIndex = 0;
     Vec3d velocity{};
+    bool hydrostatic = false;  // start at the hydrostatic pressure of the source's own depth
 };
 
 struct BoundaryConfig {
@@ -48,6 +49,7 @@ struct SimulationConfig {
     int frames = 0;
     double supportRatio = 0.0;  // kernel support H / particle spacing
     double cfl = 0.0, forceFactor = 0.0, dtMax = 0.0, dtMin = 0.0;
+    double deltaSph = 0.0;  // delta-SPH density diffusion coefficient
     Vec3d gravity{};
     bool hasDomain = false;
     Vec3d domainMin{}, domainMax{};

@@ -18,17 +18,6 @@ void latticeRange(double lo, double hi, double dx, long& first, long& last) {
 }
 }  // namespace
 
-double latticeKernelSum(double spacing, double supportRadius) {
-    const KernelParams k = makeKernelParams(float(supportRadius));
-    const int n = int(std::ceil(supportRadius / spacing));
-    double sum = 0.0;
-    for (int z = -n; z <= n; ++z)
-        for (int y = -n; y <= n; ++y)
-            for (int x = -n; x <= n; ++x)
-                sum += cubicW(k, float(spacing * std::sqrt(double(x * x + y * y + z * z))));
-    return sum;
-}
-
 std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
     Vec3d lo = shape.min, hi = shape.max;
     if (shape.type == "sphere")
@@ -92,18 +81,20 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     s.timeStep.dtMax = float(sim.dtMax);
     s.timeStep.dtMin = float(sim.dtMin);
 
-    // Mass and boundary volume from the lattice's own kernel sum: a lattice particle at rest
-    // then sums to exactly rho0, so a scene starts without a pressure jolt.
-    const double numberDensity = latticeKernelSum(sim.particleSpacing, s.supportRadius);
-    const float latticeVolume = float(1.0 / numberDensity);
+    // Each lattice particle stands for one cell of the lattice: V = dx^3, m = rho0 dx^3.
+    const float latticeVolume = float(sim.particleSpacing * sim.particleSpacing * sim.particleSpacing);
+    s.deltaSph = float(sim.deltaSph);
 
+    std::vector<int> sourceOf;  // source index of each particle, for the initial pressure
     for (const SourceConfig& src : scene.sources) {
         const std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing);
-        const float mass = float(scene.materials[std::size_t(src.materialIndex)].density) * latticeVolume;
+        sourceOf.insert(sourceOf.end(), pts.size(), int(&src - scene.sources.data()));
+        const float rho0 = float(scene.materials[std::size_t(src.materialIndex)].density);
         for (const Vec3& p : pts) {
             s.position.push_back(p);
             s.velocity.push_back(toVec3(src.velocity));
-            s.mass.push_back(mass);
+            s.mass.push_back(rho0 * latticeVolume);
+            s.density.push_back(rho0);
             s.material.push_back(uint32_t(src.materialIndex));
         }
     }
@@ -158,6 +149,23 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         f.kinematicViscosity = float(m.viscosity);
         f.clampNegativePressure = m.kind == "fluid" ? 1 : 0;
         s.materials.push_back(f);
+    }
+
+    // Sources at rest in a container start at their hydrostatic pressure, p = rho0 |g| depth
+    // below the source's top (half a spacing above its highest particles), with the density
+    // the Tait equation gives for it: no acoustic transient from a column released at p = 0.
+    if (g > 0.0f) {
+        const Vec3 down = (1.0f / g) * s.gravity;
+        std::vector<float> top(scene.sources.size(), 1e30f);
+        for (std::size_t i = 0; i < s.position.size(); ++i)
+            top[std::size_t(sourceOf[i])] = std::min(top[std::size_t(sourceOf[i])], dot(s.position[i], down));
+        for (std::size_t i = 0; i < s.position.size(); ++i) {
+            if (!scene.sources[std::size_t(sourceOf[i])].hydrostatic) continue;
+            const FluidMaterial& m = s.materials[s.material[i]];
+            const float depth = dot(s.position[i], down) - top[std::size_t(sourceOf[i])] + 0.5f * s.particleSpacing;
+            const float p = m.restDensity * g * depth;
+            s.density[i] = m.restDensity * std::pow(p / m.taitStiffness + 1.0f, 1.0f / 7.0f);
+        }
     }
     return s;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Weakly compressible SPH (model.md section 1): density by summation, the Tait equation of
 // state, symmetric pressure forces, Monaghan's artificial viscosity, Morris' laminar viscosity,
-// gravity, and particle boundaries (Akinci et al. 2012 with pressure mirroring).
+// gravity, and particle boundaries whose pressure is extrapolated from the fluid (Adami, Hu &
+// Adams 2012), so that a wall carries the hydrostatic pressure of the water against it.
 #include <cstdint>
 
 #include "kernels/neighbour_grid.h"
@@ -24,6 +25,8 @@ struct BoundaryView {
     const Vec3* position;
     const float* volume;     // V_b (m^3)
     const float* viscosity;  // Monaghan alpha against this wall; 0 = free slip
+    float* pressure;         // p_b, extrapolated from the fluid each step (Pa)
+    float* densityRatio;     // rho_b / rho0 from p_b through the Tait equation
     GridView grid;
     int count;
 };
@@ -39,38 +42,71 @@ MM_INLINE float taitPressure(const FluidMaterial& m, float rho) {
     return p;
 }
 
-struct DensityArgs {
+struct DensityRateArgs {
     const Vec3* position;
+    const Vec3* velocity;
     const float* mass;
+    const float* density;
     const uint32_t* material;
     const FluidMaterial* materials;
     GridView grid;
     BoundaryView boundary;
     KernelParams kernel;
-    float* density;
-    float* pressure;
+    Vec3 gravity;
+    float deltaCoefficient;  // delta of delta-SPH (0.1 is Molteni & Colagrossi's value; 0 = off)
+    float* densityRate;
 };
 
-/// rho_i = sum_j m_j W_ij + rho0_i sum_b V_b W_ib, then p_i from the Tait equation.
-/// Summation rather than the continuity equation: it conserves mass exactly, does not drift
-/// over long runs, and settles to hydrostatic equilibrium; its deficit at a free surface is
-/// handled by clamping negative liquid pressure.
-MM_INLINE void computeDensityPressure(int i, const DensityArgs& a) {
+/// Density evolves by the continuity equation D rho / Dt = -rho div u:
+///   D rho_i = rho_i sum_j V_j u_ij . grad W_ij + rho_i sum_b V_b u_i . grad W_ib
+///           + delta h c0 sum_j V_j psi_ij . grad W_ij,
+/// with V_j = m_j / rho_j. The last term is delta-SPH density diffusion (Molteni & Colagrossi
+/// 2009), psi_ij = 2 (rho_ji - rho_ji^H) x_ji / (r^2 + 0.01 h^2), where the hydrostatic density
+/// difference rho_ji^H = rho0 g . x_ji / c0^2 is taken out (Fourtakas et al. 2019) so that the
+/// diffusion does not erode a fluid at rest, and the difference is of density over rest density
+/// so that it does not diffuse across an interface between materials.
+/// Continuity rather than summation: pressure then follows compression alone and not the
+/// particles' arrangement. With c0 = 10 u_max a fluid is compressed by about 0.5 %, and the
+/// summation's density error under disorder is of the same size, i.e. 100 % of rho g H; the
+/// continuity density also has no deficit at a free surface.
+MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const Vec3 xi = a.position[i];
-    const float H2 = a.kernel.H * a.kernel.H;
-    float rho = 0.0f;
-    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3, float r2) {
-        rho += a.mass[j] * cubicW(a.kernel, sqrtf(r2));
-    });
+    const Vec3 vi = a.velocity[i];
+    const float rhoi = a.density[i];
     const FluidMaterial mi = a.materials[a.material[i]];
-    float boundarySum = 0.0f;
+    const float ratioi = rhoi / mi.restDensity;
+    const float h = 0.5f * a.kernel.H;
+    const float H2 = a.kernel.H * a.kernel.H;
+    const float hydrostatic = mi.restDensity / (mi.soundSpeed * mi.soundSpeed);
+    float divergence = 0.0f, diffusion = 0.0f;
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f) return;
+        const Vec3 grad = cubicGradW(a.kernel, xij, sqrtf(r2));
+        const float rhoj = a.density[j];
+        const float Vj = a.mass[j] / rhoj;
+        divergence += Vj * dot(vi - a.velocity[j], grad);
+        const float ratioj = rhoj / a.materials[a.material[j]].restDensity;
+        // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
+        const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
+        diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
+    });
     if (a.boundary.count > 0)
-        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3, float r2) {
-            boundarySum += a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2));
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
+            if (r2 == 0.0f) return;
+            divergence += a.boundary.volume[b] * dot(vi, cubicGradW(a.kernel, xib, sqrtf(r2)));
         });
-    rho += mi.restDensity * boundarySum;
-    a.density[i] = rho;
-    a.pressure[i] = taitPressure(mi, rho);
+    a.densityRate[i] = rhoi * divergence + a.deltaCoefficient * h * mi.soundSpeed * diffusion;
+}
+
+/// rho_{n+1} = rho_n + dt D rho(x_{n+1}, u_{n+1/2}): the density drifts with the half-step
+/// velocity, exactly as the position does, which keeps the pair (rho, u) symplectic. (Averaging
+/// the rates of two steps instead lags the velocity by half a step and makes the acoustic modes
+/// grow by 1 + dt^2 / 4 per step.) Then the Tait pressure of the new density.
+MM_INLINE void updateDensityPressure(int i, float* density, const float* rate, float* pressure,
+                                     const uint32_t* material, const FluidMaterial* materials, float dt) {
+    const float rho = density[i] + dt * rate[i];
+    density[i] = rho;
+    pressure[i] = taitPressure(materials[material[i]], rho);
 }
 
 struct ForceArgs {
@@ -101,9 +137,10 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// Momentum equation (1) for a fluid: Du/Dt = -grad p / rho + nu lap u + g, as
 ///   a_i = g - sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij) grad W_ij
 ///           + sum_j (m_j / rho_j) (nu_i + nu_j) (x_ij . grad W_ij) / (r^2 + 0.01 h^2) v_ij
-///           - sum_b rho0_i V_b (p_i / rho_i^2 + p_i / rho0_i^2 + Pi_ib) grad W_ib.
-/// The symmetric pressure form conserves linear momentum; the boundary mirrors the particle's
-/// own pressure (Akinci et al. 2012), and the viscous Laplacian is Morris et al. (1997).
+///           - sum_b rho_b V_b (p_i / rho_i^2 + p_b / rho_b^2 + Pi_ib) grad W_ib.
+/// The symmetric pressure form conserves linear momentum; walls act as particles of the
+/// extrapolated pressure p_b (extrapolateWallPressure); the viscous Laplacian is Morris et al.
+/// (1997). Walls are free-slip unless their artificial viscosity is set.
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -132,17 +169,61 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc += (a.mass[j] / rhoj * nu * dot(xij, grad) / (r2 + 0.01f * h * h)) * vij;
     });
     if (a.boundary.count > 0) {
-        const float prMirror = pri + pi / (mi.restDensity * mi.restDensity);
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float r = sqrtf(r2);
             const Vec3 grad = cubicGradW(a.kernel, xib, r);
-            const float Pi =
-                artificialViscosity(a.boundary.viscosity[b], mi.soundSpeed, rhoi, h, vi, xib, r2);
-            acc -= (mi.restDensity * a.boundary.volume[b] * (prMirror + Pi)) * grad;
+            const float rhob = mi.restDensity * a.boundary.densityRatio[b];
+            const float prb = a.boundary.pressure[b] / (rhob * rhob);
+            const float Pi = artificialViscosity(a.boundary.viscosity[b], mi.soundSpeed, 0.5f * (rhoi + rhob), h,
+                                                 vi, xib, r2);
+            acc -= (rhob * a.boundary.volume[b] * (pri + prb + Pi)) * grad;
         });
     }
     a.acceleration[i] = acc;
+}
+
+struct WallPressureArgs {
+    BoundaryView boundary;
+    const Vec3* position;
+    const float* density;
+    const float* pressure;
+    const uint32_t* material;
+    const FluidMaterial* materials;
+    GridView grid;  // of the simulated particles
+    KernelParams kernel;
+    Vec3 gravity;
+};
+
+/// Pressure of a static wall particle, extrapolated from the fluid around it (Adami et al. 2012,
+/// equation 27, wall acceleration zero):
+///   p_b = (sum_f p_f W_bf + g . sum_f rho_f (x_b - x_f) W_bf) / sum_f W_bf,
+/// and its density ratio (p_b / B + 1)^(1/7) through the Tait equation with the neighbours'
+/// mean stiffness. Without fluid neighbours the wall is at rest: p_b = 0, ratio 1.
+MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
+    const Vec3 xb = a.boundary.position[b];
+    const float H2 = a.kernel.H * a.kernel.H;
+    float sumW = 0.0f, sumP = 0.0f, sumB = 0.0f;
+    int clamp = 0;
+    Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
+    forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
+        const float w = cubicW(a.kernel, sqrtf(r2));
+        const FluidMaterial m = a.materials[a.material[f]];
+        sumW += w;
+        sumP += a.pressure[f] * w;
+        sumB += m.taitStiffness * w;
+        sumRhoR += (a.density[f] * w) * xbf;
+        clamp |= m.clampNegativePressure;
+    });
+    float p = 0.0f, ratio = 1.0f;
+    if (sumW > 0.0f) {
+        p = (sumP + dot(a.gravity, sumRhoR)) / sumW;
+        if (clamp && p < 0.0f) p = 0.0f;
+        const float base = p / (sumB / sumW) + 1.0f;
+        ratio = base > 0.0f ? powf(base, 1.0f / 7.0f) : 0.0f;
+    }
+    a.boundary.pressure[b] = p;
+    a.boundary.densityRatio[b] = ratio;
 }
 
 }  // namespace mmsim

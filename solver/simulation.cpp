@@ -15,6 +15,8 @@ namespace mmsim {
 namespace field_boundary {
 inline const char* const volume = "volume";
 inline const char* const viscosity = "viscosity";
+inline const char* const pressure = "pressure";
+inline const char* const densityRatio = "density_ratio";
 }  // namespace field_boundary
 
 Simulation::Simulation(const SimulationSetup& s)
@@ -42,7 +44,7 @@ Simulation::Simulation(const SimulationSetup& s)
     particles_.uploadWords(field::position, words(s.position));
     particles_.uploadWords(field::velocity, words(s.velocity));
     particles_.uploadWords(field::acceleration, std::vector<uint32_t>(std::size_t(n) * 3, 0u));
-    particles_.uploadWords(field::density, std::vector<uint32_t>(std::size_t(n), 0u));
+    particles_.uploadWords(field::density, words(s.density));
     particles_.uploadWords(field::pressure, std::vector<uint32_t>(std::size_t(n), 0u));
     particles_.uploadWords(field::mass, words(s.mass));
     particles_.uploadWords(field::id, ids);
@@ -51,7 +53,12 @@ Simulation::Simulation(const SimulationSetup& s)
     boundary_.addField({field::position, FieldType::Float32, 3, "m", "boundary particle centre"});
     boundary_.addField({field_boundary::volume, FieldType::Float32, 1, "m^3", "boundary particle volume"});
     boundary_.addField({field_boundary::viscosity, FieldType::Float32, 1, "1", "artificial viscosity against the wall"});
-    boundary_.resize(int(s.boundaryPosition.size()));
+    boundary_.addField({field_boundary::pressure, FieldType::Float32, 1, "Pa", "pressure extrapolated from the fluid"});
+    boundary_.addField({field_boundary::densityRatio, FieldType::Float32, 1, "1", "density over rest density"});
+    const int nb = int(s.boundaryPosition.size());
+    boundary_.resize(nb);
+    boundary_.uploadFloats(field_boundary::pressure, std::vector<float>(std::size_t(nb), 0.0f));
+    boundary_.uploadFloats(field_boundary::densityRatio, std::vector<float>(std::size_t(nb), 1.0f));
     boundary_.uploadWords(field::position, words(s.boundaryPosition));
     boundary_.uploadWords(field_boundary::volume, words(s.boundaryVolume));
     boundary_.uploadWords(field_boundary::viscosity, words(s.boundaryViscosity));
@@ -59,7 +66,7 @@ Simulation::Simulation(const SimulationSetup& s)
 
 std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSetup& s) {
     std::vector<std::unique_ptr<Module>> modules;
-    modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials));
+    modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials, s.deltaSph));
     return modules;
 }
 
@@ -72,7 +79,7 @@ std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
         for (const FieldSpec& f : m->fields()) wordsPerParticle += std::size_t(f.components);
     // + 3 words of permute scratch, 2 of sort keys, 2 of time-step norms.
     const std::size_t particleBytes = s.position.size() * (wordsPerParticle + 7) * 4;
-    const std::size_t boundaryBytes = s.boundaryPosition.size() * (5 + 3 + 2) * 4;
+    const std::size_t boundaryBytes = s.boundaryPosition.size() * (7 + 3 + 2) * 4;
     const double cell = s.supportRadius;
     const double cells = std::ceil((s.domainUpper.x - s.domainLower.x) / cell) *
                          std::ceil((s.domainUpper.y - s.domainLower.y) / cell) *
@@ -93,6 +100,8 @@ StepContext Simulation::context(float dt) {
         b.position = boundary_.get<Vec3>(field::position);
         b.volume = boundary_.get<float>(field_boundary::volume);
         b.viscosity = boundary_.get<float>(field_boundary::viscosity);
+        b.pressure = boundary_.get<float>(field_boundary::pressure);
+        b.densityRatio = boundary_.get<float>(field_boundary::densityRatio);
     }
     b.grid = boundaryGrid_.view();
     return StepContext{backend_, particles_, grid_.view(), b, kernel_, gravity_, time_ + dt, dt};

@@ -28,10 +28,11 @@ struct SimulationSetup {
     Vec3 domainLower{}, domainUpper{};
     TimeStepLimits timeStep;
     std::vector<FluidMaterial> materials;
+    float deltaSph = 0.1f;  // delta-SPH density diffusion coefficient
 
     // Simulated particles.
     std::vector<Vec3> position, velocity;
-    std::vector<float> mass;
+    std::vector<float> mass, density;
     std::vector<uint32_t> material;
 
     // Static boundary particles.

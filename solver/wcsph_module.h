@@ -1,6 +1,7 @@
 #pragma once
-// The weakly compressible SPH core (kernels/wcsph.h): summation density, Tait pressure and the
-// momentum equation with gravity, viscosity and particle boundaries. Every scene has it, first.
+// The weakly compressible SPH core (kernels/wcsph.h): continuity density with delta-SPH, Tait
+// pressure, wall pressure, and the momentum equation with gravity, viscosity and particle
+// boundaries. Every scene has it, first.
 #include <vector>
 
 #include "solver/module.h"
@@ -9,7 +10,7 @@ namespace mmsim {
 
 class WcsphModule : public Module {
 public:
-    WcsphModule(Backend backend, const std::vector<FluidMaterial>& materials);
+    WcsphModule(Backend backend, const std::vector<FluidMaterial>& materials, float deltaCoefficient);
     std::string name() const override { return "wcsph"; }
     void computeState(StepContext& ctx) override;
     void addForces(StepContext& ctx) override;
@@ -18,6 +19,8 @@ public:
 
 private:
     DeviceArray<FluidMaterial> materials_;
+    DeviceArray<float> newRate_;  // D rho, kept apart so the diffusion term reads the old densities
+    float deltaCoefficient_;
     float maxKinematicViscosity_ = 0.0f;
 };
 

@@ -10,6 +10,7 @@ add_executable(mmsim_tests
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)
+target_compile_definitions(mmsim_tests PRIVATE MMSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # neighbour_probe.cpp launches a pair loop on either backend, so nvcc compiles it when CUDA is on.
 if(MMSIM_HAVE_CUDA)
   set_source_files_properties(neighbour_probe.cpp PROPERTIES LANGUAGE CUDA)

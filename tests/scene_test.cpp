@@ -34,7 +34,7 @@ std::string errorOf(const json& j) {
 TEST_CASE("a minimal scene resolves its defaults", "[unit][scene]") {
     const Scene s = parseScene(minimalScene());
     CHECK(s.name == "t");
-    CHECK(s.simulation.supportRatio == Approx(2.4));
+    CHECK(s.simulation.supportRatio == Approx(2.6));
     CHECK(s.resolved["simulation"]["dt_max"].get<double>() == Approx(1e-3));
     CHECK(s.resolved["materials"]["water"]["artificial_viscosity"].get<double>() == Approx(0.05));
     CHECK(s.boundaries.at(0).layers == 3);
@@ -116,5 +116,6 @@ TEST_CASE("sampling: sources fill boxes on the lattice; containers wrap them", "
     CHECK(setup.boundaryPosition.size() == std::size_t(26 * 23 * 16 - 20 * 20 * 10));
     // The speed of sound resolves to 10 x the free-fall speed over the scene's height.
     CHECK(setup.materials[0].soundSpeed > 10.0f * std::sqrt(2.0f * 9.81f * 0.1f));
-    CHECK(setup.mass[0] == Approx(1000.0 / latticeKernelSum(0.01, 0.024)).epsilon(1e-6));
+    CHECK(setup.mass[0] == Approx(1000.0 * 1e-6).epsilon(1e-6));  // rho0 dx^3
+    CHECK(setup.density[0] == Approx(1000.0));
 }

@@ -4,7 +4,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "io/scene_setup.h"
 #include "kernels/sph_kernel.h"
 
 using namespace mmsim;
@@ -32,10 +31,12 @@ TEST_CASE("cubic spline integrates to one", "[unit][kernel]") {
     forLattice(dx, H, [&](Vec3 x) { sum += cubicW(k, length(x)) * dx * dx * dx; });
     CHECK(sum == Approx(1.0).margin(1e-4));
 
-    // At the solver's spacing (H = 2.4 dx) the lattice sum is what calibrates particle masses:
-    // it stays within 1 % of the continuous value.
-    const double coarse = H / 2.4;
-    CHECK(latticeKernelSum(coarse, H) * coarse * coarse * coarse == Approx(1.0).epsilon(0.01));
+    // At the solver's default spacing (H = 2.6 dx) a lattice of particles of volume dx^3 still
+    // sums to within 1 % of one.
+    const double coarse = H / 2.6;
+    double lattice = 0.0;
+    forLattice(coarse, H, [&](Vec3 x) { lattice += cubicW(k, length(x)) * coarse * coarse * coarse; });
+    CHECK(lattice == Approx(1.0).epsilon(0.01));
 }
 
 TEST_CASE("kernel values: symmetric, positive, compact, continuous", "[unit][kernel]") {
@@ -85,10 +86,11 @@ TEST_CASE("kernel gradients match finite differences and are antisymmetric", "[u
 
 TEST_CASE("gradient consistency on a lattice: sum V (x_j - x_i) grad W = I", "[unit][kernel]") {
     // The first-moment identity behind every SPH velocity gradient (paper equation 26). On a
-    // regular lattice it holds to the lattice error of the kernel: at the solver's H = 2.4 dx
-    // about 3 % for the cubic spline and 6 % for the spiky gradient (which is why velocity
-    // gradients are normalised by this matrix where accuracy matters), under 1 % at H = 4 dx.
-    for (double ratio : {2.4, 4.0}) {
+    // regular lattice it holds to the lattice error of the kernel, which depends on where the
+    // support cuts the lattice shells: 1.8 % low for the cubic spline at H = 2.4 dx, 0.65 % at
+    // the default H = 2.6 dx (chosen for this: a hydrostatic pressure gradient carries the
+    // error one to one), and under 0.1 % at H = 4 dx.
+    for (double ratio : {2.6, 4.0}) {
         const double dx = 0.01, H = ratio * dx;
         const KernelParams k = makeKernelParams(float(H));
         double m[3][3] = {{0}}, ms[3][3] = {{0}};
@@ -104,7 +106,7 @@ TEST_CASE("gradient consistency on a lattice: sum V (x_j - x_i) grad W = I", "[u
                     ms[a][b] += V * xa[a] * gsa[b];
                 }
         });
-        const double tol = ratio < 3.0 ? 0.04 : 0.01, tolSpiky = ratio < 3.0 ? 0.07 : 0.01;
+        const double tol = ratio < 3.0 ? 0.008 : 0.002, tolSpiky = ratio < 3.0 ? 0.07 : 0.01;
         for (int a = 0; a < 3; ++a)
             for (int b = 0; b < 3; ++b) {
                 CHECK(m[a][b] == Approx(a == b ? 1.0 : 0.0).margin(tol));
