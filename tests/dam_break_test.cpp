@@ -1,7 +1,11 @@
 // Dam break against Martin & Moyce (1952), n^2 = 2 (column height 2a, width a): surge-front
 // position Z = x / a against T = t sqrt(2 g / a). Data: their figure 3, a = 2.25 in, as
-// tabulated in the PySPH examples (db_exp_data.py). The scene is configs/dam_break.json
-// (a = 0.1 m, free-slip walls, a thin slab 10 particles deep) at its own spacing a / 20.
+// tabulated in the PySPH examples (db_exp_data.py). The scene is configs/dam_break.json: a =
+// 0.1 m at a / 20, a slab 10 particles deep between free-slip side walls, released from its
+// hydrostatic state, on a floor with wall friction (artificial viscosity 1 against the floor),
+// as the experiment's floor was a real no-slip surface. With a free-slip floor the front runs
+// 15 % RMS ahead of the data; part of the remaining lead at early times is the experiment's own
+// release (the column was freed by lifting a gate), which no simulation reproduces.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -28,9 +32,17 @@ TEST_CASE("dam break front follows Martin & Moyce 1952 within 10 % RMS", "[valid
         const double Z = (front + 0.5 * dx) / a;
         const double rel = (Z - point[1]) / point[1];
         sumSq += rel * rel;
-        WARN("T = " << point[0] << "  Z sim = " << Z << "  Z exp = " << point[1] << "  rel err = " << rel);
+        INFO("T = " << point[0] << ": Z = " << Z << " (experiment " << point[1] << ")");
+        // No single point may be far off either: the front neither stalls nor runs away.
+        CHECK(std::fabs(rel) < 0.2);
     }
     const double rms = std::sqrt(sumSq / (sizeof data / sizeof data[0]));
-    WARN("RMS relative error " << rms);
+    INFO("RMS relative error of the front position: " << rms);
     CHECK(rms < 0.10);
+    // The water stays in the tank, and on the floor.
+    for (const Vec3& p : test::positionsOf(sim)) {
+        REQUIRE(p.x > -0.5 * dx);
+        REQUIRE(p.x < 0.6 + 0.5 * dx);
+        REQUIRE(p.y > -0.5 * dx);
+    }
 }
