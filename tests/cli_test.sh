@@ -1,2 +1,89 @@
 #!/usr/bin/env bash
-exit 0
+# Command-line behaviour: exit codes a farm acts on, one-line messages naming the key or file,
+# check writes nothing, run writes frames 0..frames, --frames writes only its range.
+# Usage: cli_test.sh path/to/mmsim source_dir
+set -u
+mmsim=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+expect() {  # expect CODE DESCRIPTION -- command...
+  local want=$1 what=$2
+  shift 3
+  "$@" >"$work/stdout" 2>"$work/stderr"
+  local got=$?
+  if [ "$got" -ne "$want" ]; then
+    echo "FAIL: $what: exit $got, expected $want"; sed 's/^/   | /' "$work/stderr" | tail -5
+    failures=$((failures + 1))
+  else
+    echo "ok: $what (exit $got)"
+  fi
+}
+expect_stderr() {  # expect_stderr PATTERN DESCRIPTION
+  if ! grep -q -- "$1" "$work/stderr"; then
+    echo "FAIL: $2: stderr lacks '$1'"; sed 's/^/   | /' "$work/stderr" | tail -5
+    failures=$((failures + 1))
+  fi
+}
+
+small() {  # a tiny, fast scene
+  cat >"$work/small.json" <<JSON
+{
+  "name": "small",
+  "simulation": {"particle_spacing": 0.02, "fps": 50, "frames": 3},
+  "materials": {"water": {"kind": "fluid", "density": 1000}},
+  "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "material": "water"}],
+  "boundaries": [{"shape": "box", "min": [0, 0, 0], "max": [0.2, 0.2, 0.1], "open": ["+y"]}]
+}
+JSON
+}
+small
+
+expect 64 "no subcommand" -- "$mmsim"
+expect 64 "unknown option" -- "$mmsim" run "$work/small.json" --bogus
+expect 66 "missing scene file" -- "$mmsim" check "$work/nope.json"
+expect_stderr "nope.json" "missing file is named"
+
+printf '{ "name": "x", ' >"$work/broken.json"
+expect 65 "JSON syntax error" -- "$mmsim" check "$work/broken.json"
+expect_stderr "broken.json: not valid JSON" "syntax error names the file"
+
+expect 65 "unknown key" -- "$mmsim" check "$work/small.json" --set simulation.fsp=3
+expect_stderr 'simulation.fsp: unknown key; did you mean "fps"' "unknown key names path and nearest key"
+
+expect 65 "out of range" -- "$mmsim" check "$work/small.json" --set simulation.particle_spacing=-1
+expect_stderr "simulation.particle_spacing: = -1 is out of range: must be > 0" "range is named"
+
+expect 64 "bad --set" -- "$mmsim" check "$work/small.json" --set nonsense
+expect 64 "bad --frames" -- "$mmsim" run "$work/small.json" -o "$work/o1" --frames 5-2
+expect 64 "--frames beyond the scene" -- "$mmsim" run "$work/small.json" -o "$work/o1" --frames 0-9
+
+expect 0 "check" -- "$mmsim" check "$work/small.json"
+if ! grep -q '"particles": 125' "$work/stdout"; then echo "FAIL: check reports 125 particles"; failures=$((failures + 1)); fi
+[ -e out/small ] && { echo "FAIL: check wrote output"; failures=$((failures + 1)); }
+
+expect 0 "run" -- "$mmsim" run "$work/small.json" -o "$work/run" --backend cpu
+n=$(ls "$work/run" | grep -c '^small\.[0-9]\{4\}\.h5$')
+[ "$n" -eq 4 ] || { echo "FAIL: run wrote $n frames, expected 4 (0..3)"; failures=$((failures + 1)); }
+ls -a "$work/run" | grep -q tmp && { echo "FAIL: temporary files left"; failures=$((failures + 1)); }
+
+expect 0 "run --frames 2-3" -- "$mmsim" run "$work/small.json" -o "$work/range" --frames 2-3 --backend cpu
+[ "$(ls "$work/range")" = "$(printf 'small.0002.h5\nsmall.0003.h5')" ] || {
+  echo "FAIL: --frames 2-3 wrote: $(ls "$work/range" | tr '\n' ' ')"; failures=$((failures + 1)); }
+
+touch "$work/afile"
+expect 73 "output folder cannot be created" -- "$mmsim" run "$work/small.json" -o "$work/afile/sub" --backend cpu
+
+if ! "$mmsim" run "$work/small.json" -o "$work/x" --backend cuda >/dev/null 2>&1; then
+  expect 69 "--backend cuda without a GPU" -- "$mmsim" run "$work/small.json" -o "$work/cuda" --backend cuda
+fi
+
+if command -v h5dump >/dev/null; then
+  h5dump -a /position/units "$work/run/small.0003.h5" | grep -q '"m"' || {
+    echo "FAIL: h5dump does not show position units"; failures=$((failures + 1)); }
+fi
+
+echo "$failures failure(s)"
+[ "$failures" -eq 0 ]

@@ -1,1 +1,79 @@
+// CPU/GPU parity: the dam break stepped with the same time steps on both backends. Both run the
+// same kernels/ source on the same particle order (the radix sorts are stable, so the order is
+// identical), so they differ only by float32 rounding: nvcc contracts a * b + c into fused
+// multiply-adds and g++ does not, about 6e-8 relative per operation, summed over ~80 neighbours.
+//  - After one step: accelerations agree within 1e-4 of the largest acceleration (a sum of
+//    80 terms of similar size, each off by a few ulp, cancels to the net force); densities
+//    within 1e-6 relative (one step of a rate that is itself a small difference).
+//  - After 400 steps (0.05 s of collapse) rounding has grown through the dynamics, but the flow
+//    is smooth: positions within 1 % of the particle spacing, and the front within 0.5 %.
+// Tagged [gpu]: it needs a CUDA device (ctest label gpu).
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <map>
+
+#include "tests/validation_support.h"
+
+using namespace mmsim;
+
+namespace {
+/// Field values keyed by particle id, so that the two runs compare particle by particle.
+std::map<uint32_t, std::vector<float>> byId(const Simulation& sim, const char* name) {
+    const std::vector<float> values = sim.particles().downloadFloats(name);
+    const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
+    const std::size_t c = values.size() / ids.size();
+    std::map<uint32_t, std::vector<float>> out;
+    for (std::size_t i = 0; i < ids.size(); ++i)
+        out[ids[i]] = std::vector<float>(values.begin() + long(i * c), values.begin() + long((i + 1) * c));
+    return out;
+}
+
+double maxDifference(const Simulation& a, const Simulation& b, const char* name, double* scale) {
+    const auto va = byId(a, name), vb = byId(b, name);
+    double worst = 0.0, largest = 0.0;
+    for (const auto& [id, x] : va) {
+        const std::vector<float>& y = vb.at(id);
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            worst = std::max(worst, std::fabs(double(x[k]) - double(y[k])));
+            largest = std::max(largest, std::fabs(double(x[k])));
+        }
+    }
+    if (scale) *scale = largest;
+    return worst;
+}
+}  // namespace
+
+TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
+    REQUIRE(cudaAvailable());
+    const Scene scene = test::loadConfig("dam_break.json");
+    const double dx = scene.simulation.particleSpacing;
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    cpu.initialize();
+    gpu.initialize();
+    WARN("device: " << deviceName(Backend::Cuda));
+
+    float dt = cpu.chooseTimeStep();
+    CHECK(gpu.chooseTimeStep() == Approx(dt).epsilon(1e-5));
+    cpu.step(dt);
+    gpu.step(dt);
+    double aScale = 0.0, rhoScale = 0.0;
+    const double da = maxDifference(cpu, gpu, field::acceleration, &aScale);
+    const double drho = maxDifference(cpu, gpu, field::density, &rhoScale);
+    WARN("after 1 step: max |a_cpu - a_gpu| = " << da << " m/s^2 of " << aScale << "; max |rho diff| = " << drho);
+    CHECK(da < 1e-4 * aScale);
+    CHECK(drho < 1e-6 * rhoScale);
+
+    for (int s = 0; s < 400; ++s) {
+        dt = cpu.chooseTimeStep();
+        cpu.step(dt);
+        gpu.step(dt);
+    }
+    const double dxMax = maxDifference(cpu, gpu, field::position, nullptr);
+    double frontCpu = 0.0, frontGpu = 0.0;
+    for (const Vec3& p : test::positionsOf(cpu)) frontCpu = std::max(frontCpu, double(p.x));
+    for (const Vec3& p : test::positionsOf(gpu)) frontGpu = std::max(frontGpu, double(p.x));
+    WARN("after 401 steps (t = " << cpu.time() << " s): max position difference " << dxMax / dx
+                                 << " spacings; fronts " << frontCpu << " / " << frontGpu << " m");
+    CHECK(dxMax < 0.01 * dx);
+    CHECK(std::fabs(frontCpu - frontGpu) < 0.005 * frontCpu);
+}

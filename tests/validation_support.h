@@ -1,5 +1,6 @@
 #pragma once
 // Helpers shared by the validation tests: load a scene from configs/, build it on a backend.
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -9,7 +10,12 @@
 
 namespace mmsim::test {
 
-inline std::string configPath(const std::string& name) { return std::string(MMSIM_SOURCE_DIR) + "/configs/" + name; }
+/// configs/<name> of the source tree: $MMSIM_SOURCE_DIR when set (a test binary moved to another
+/// machine), else the tree it was built from.
+inline std::string configPath(const std::string& name) {
+    const char* root = std::getenv("MMSIM_SOURCE_DIR");
+    return std::string(root ? root : MMSIM_SOURCE_DIR) + "/configs/" + name;
+}
 
 inline Scene loadConfig(const std::string& name, const std::vector<std::string>& overrides = {}) {
     return loadScene(configPath(name), overrides);
