@@ -61,6 +61,15 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         ++result.framesWritten;
     };
 
+    if (scene.output.boundary && sim.boundaryParticles().size() > 0) {
+        // Boundaries are static: one file, beside the frames.
+        ParticleFrame b = captureFrame(sim.boundaryParticles(), {field::position, "volume"});
+        b.sceneName = scene.name;
+        b.sceneJson = sceneJson;
+        const std::string path = (fs::path(options.outputDir) / (scene.name + ".boundary.h5")).string();
+        writeParticleFrameHdf5(path, b);
+        result.files.push_back(path);
+    }
     writeFrame(0);
     long long stepsBefore = 0;
     for (int frame = 1; frame <= lastFrame; ++frame) {

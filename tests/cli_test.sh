@@ -69,6 +69,9 @@ n=$(ls "$work/run" | grep -c '^small\.[0-9]\{4\}\.h5$')
 [ "$n" -eq 4 ] || { echo "FAIL: run wrote $n frames, expected 4 (0..3)"; failures=$((failures + 1)); }
 ls -a "$work/run" | grep -q tmp && { echo "FAIL: temporary files left"; failures=$((failures + 1)); }
 
+"$mmsim" run "$work/small.json" -o "$work/bnd" --set output.boundary=true --frames 0-0 --backend cpu 2>/dev/null
+[ -f "$work/bnd/small.boundary.h5" ] || { echo "FAIL: output.boundary wrote no boundary file"; failures=$((failures + 1)); }
+
 expect 0 "run --frames 2-3" -- "$mmsim" run "$work/small.json" -o "$work/range" --frames 2-3 --backend cpu
 [ "$(ls "$work/range")" = "$(printf 'small.0002.h5\nsmall.0003.h5')" ] || {
   echo "FAIL: --frames 2-3 wrote: $(ls "$work/range" | tr '\n' ' ')"; failures=$((failures + 1)); }
