@@ -1,0 +1,87 @@
+// The step loop: exact frame times, time-step limits, conservation, failure detection.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "solver/errors.h"
+#include "tests/validation_support.h"
+
+using namespace mmsim;
+using json = nlohmann::json;
+
+namespace {
+/// Two water blocks flying at each other in empty space (no gravity, no walls).
+Scene collidingBlocks() {
+    return parseScene(json::parse(R"({
+      "name": "collision",
+      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "materials": {"water": {"kind": "fluid", "density": 1000, "speed_of_sound": 20,
+                              "artificial_viscosity": 0.1}},
+      "sources": [
+        {"shape": "box", "min": [0, 0, 0], "max": [0.08, 0.08, 0.08], "material": "water", "velocity": [1, 0.2, 0]},
+        {"shape": "sphere", "center": [0.16, 0.05, 0.04], "radius": 0.04, "material": "water", "velocity": [-1.5, 0, 0]}
+      ]
+    })"));
+}
+
+Vec3 totalMomentum(const Simulation& sim, double* scale) {
+    const std::vector<float> v = sim.particles().downloadFloats(field::velocity);
+    const std::vector<float> m = sim.particles().downloadFloats(field::mass);
+    double p[3] = {0, 0, 0}, s = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        for (int k = 0; k < 3; ++k) p[k] += double(m[i]) * v[3 * i + k];
+        s += double(m[i]) * std::sqrt(double(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] + v[3 * i + 2] * v[3 * i + 2]));
+    }
+    *scale = s;
+    return Vec3{float(p[0]), float(p[1]), float(p[2])};
+}
+}  // namespace
+
+TEST_CASE("advanceTo lands on frame times exactly, within the step limits", "[unit][solver]") {
+    const Scene scene = collidingBlocks();
+    SimulationSetup setup = buildSetup(scene, Backend::Cpu);
+    setup.timeStep.dtMax = 3e-4f;
+    Simulation sim(setup);
+    sim.initialize();
+    // CFL limit: 0.4 h / (c0 + |u|max) with h = 1.3 cm, c0 = 20 m/s, |u| = 1.5 m/s.
+    const double cflLimit = 0.4 * 0.013 / (20.0 + 1.5);
+    CHECK(sim.chooseTimeStep() == Approx(std::min(cflLimit, 3e-4)).epsilon(1e-3));
+    for (int f = 1; f <= 3; ++f) {
+        sim.advanceTo(f / 100.0);
+        CHECK(sim.time() == f / 100.0);
+    }
+    CHECK(sim.stats().dtMax <= cflLimit * 1.0001);
+    CHECK(sim.stats().steps >= long(0.03 / cflLimit));
+}
+
+TEST_CASE("colliding blocks conserve linear momentum", "[unit][solver]") {
+    // The symmetric pressure and viscosity forces are equal and opposite pair by pair, so the
+    // total momentum changes only by float32 rounding: below 1e-5 of sum m |u| after 300 steps
+    // of a violent collision.
+    Simulation sim(buildSetup(collidingBlocks(), Backend::Cpu));
+    sim.initialize();
+    double scale0 = 0.0;
+    const Vec3 p0 = totalMomentum(sim, &scale0);
+    for (int s = 0; s < 300; ++s) sim.step(sim.chooseTimeStep());
+    double scale = 0.0;
+    const Vec3 p1 = totalMomentum(sim, &scale);
+    INFO("momentum before " << p0.x << " " << p0.y << " " << p0.z << ", after " << p1.x << " " << p1.y << " " << p1.z
+                            << ", scale " << scale0);
+    CHECK(length(p1 - p0) < 1e-5 * scale0);
+    // The blocks did collide: kinetic energy went into pressure and viscosity.
+    CHECK(scale < 0.9 * scale0);
+}
+
+TEST_CASE("a non-finite velocity stops the run as a solver failure", "[unit][solver]") {
+    Simulation sim(buildSetup(collidingBlocks(), Backend::Cpu));
+    sim.initialize();
+    std::vector<float> v = sim.particles().downloadFloats(field::velocity);
+    v[7] = std::nanf("");
+    sim.particles().uploadFloats(field::velocity, v);
+    try {
+        sim.chooseTimeStep();
+        FAIL("no failure reported");
+    } catch (const Error& e) {
+        CHECK(e.code() == ExitCode::SolverFailure);
+        CHECK(std::string(e.what()).find("non-finite velocity") != std::string::npos);
+    }
+}
