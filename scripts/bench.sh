@@ -2,7 +2,7 @@
 # Solver speed: ms/step and particle-steps/s of the dam break at about 100k and 1M particles
 # (spacing chosen for the count; the slab is made deeper so the column stays a column), on the
 # backend given (default auto), with the device's name. No files are written.
-#   scripts/bench.sh [path/to/mmsim] [backend]
+#   scripts/bench.sh [path/to/mmsim] [backend]      (BENCH_CASES="100k 1M", BENCH_STEPS=200)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mmsim=${1:-build/mmsim}
@@ -10,8 +10,10 @@ backend=${2:-auto}
 steps=${BENCH_STEPS:-200}
 # name  spacing  depth   (the column is a x 2a x depth with a = 0.1 m)
 cases=("100k 0.002 0.04" "1M 0.001 0.05")
+only=${BENCH_CASES:-100k 1M}
 for c in "${cases[@]}"; do
   read -r label dx depth <<<"$c"
+  [[ " $only " == *" $label "* ]] || continue
   "$mmsim" bench configs/dam_break.json --backend "$backend" --steps "$steps" --warmup 20 \
     --set simulation.particle_spacing="$dx" \
     --set "sources.0.max=[0.1,0.2,$depth]" \

@@ -11,11 +11,12 @@ namespace mmsim {
 template <class T>
 class DeviceArray {
 public:
-    DeviceArray() = default;
+    // No default constructor: an array must know its backend (a CPU array handed to a kernel
+    // is an illegal address on the GPU).
     DeviceArray(Backend backend, std::size_t count) : backend_(backend) { resize(count); }
     DeviceArray(const DeviceArray&) = delete;
     DeviceArray& operator=(const DeviceArray&) = delete;
-    DeviceArray(DeviceArray&& o) noexcept { swap(o); }
+    DeviceArray(DeviceArray&& o) noexcept : backend_(o.backend_) { swap(o); }
     DeviceArray& operator=(DeviceArray&& o) noexcept {
         swap(o);
         return *this;
@@ -36,12 +37,6 @@ public:
         size_ = 0;
         data_ = static_cast<T*>(deviceAlloc(backend_, count * sizeof(T)));
         size_ = count;
-    }
-    void setBackend(Backend b) {
-        deviceFree(backend_, data_);
-        data_ = nullptr;
-        size_ = 0;
-        backend_ = b;
     }
 
     T* data() { return data_; }

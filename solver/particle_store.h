@@ -41,7 +41,7 @@ std::vector<FieldSpec> coreFieldSpecs();
 
 class ParticleStore {
 public:
-    explicit ParticleStore(Backend backend) : backend_(backend) {}
+    explicit ParticleStore(Backend backend) : backend_(backend), scratch_(backend, 0) {}
 
     Backend backend() const { return backend_; }
     int size() const { return size_; }
