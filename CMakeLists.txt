@@ -51,6 +51,7 @@ set(DEVICE_SOURCES
   solver/particle_store.cpp
   solver/neighbour_grid.cpp
   solver/wcsph_module.cpp
+  solver/stress_module.cpp
   solver/simulation.cpp
 )
 set(HOST_SOURCES

@@ -16,8 +16,12 @@ const std::vector<std::string> kSides = {"-x", "+x", "-y", "+y", "-z", "+z"};
 
 ShapeConfig readShape(ObjectReader& r) {
     ShapeConfig s;
-    s.type = r.choice("shape", {"box", "sphere"});
-    if (s.type == "box") {
+    s.type = r.choice("shape", {"box", "sphere", "cylinder"});
+    if (s.type == "cylinder") {
+        s.center = r.vec3("center");
+        s.radius = r.number("radius", Range::positive());
+        s.height = r.number("height", Range::positive());
+    } else if (s.type == "box") {
         s.min = r.vec3("min");
         s.max = r.vec3("max");
         for (int k = 0; k < 3; ++k)
@@ -35,11 +39,37 @@ MaterialConfig readMaterial(const std::string& name, const json& j, const std::s
     ObjectReader r(j, path, out);
     MaterialConfig m;
     m.name = name;
-    m.kind = r.choice("kind", {"fluid"});
+    m.kind = r.choice("kind", {"fluid", "elastic", "plastic", "granular"});
     m.density = r.number("density", Range::positive());
     m.speedOfSound = r.number("speed_of_sound", 0.0, Range::nonNegative());
-    m.artificialViscosity = r.number("artificial_viscosity", 0.05, Range::closed(0.0, 10.0));
     m.viscosity = r.number("viscosity", 0.0, Range::nonNegative());
+    if (m.kind == "fluid") {
+        m.artificialViscosity = r.number("artificial_viscosity", 0.05, Range::closed(0.0, 10.0));
+    } else {
+        // Solids: Young's modulus and Poisson's ratio give K and G (7); plastic and granular
+        // materials add the Drucker-Prager constants (3, 4) from phi, psi and k_c.
+        m.artificialViscosity = r.number("artificial_viscosity", 0.1, Range::closed(0.0, 10.0));
+        m.youngsModulus = r.number("youngs_modulus", Range::positive());
+        m.poissonRatio = r.number("poisson_ratio", Range::open(-1.0, 0.5));
+        m.artificialStress = r.number("artificial_stress", 0.3, Range::closed(0.0, 1.0));
+        if (m.kind == "plastic") {
+            m.cohesion = r.number("cohesion", Range::positive());
+            m.frictionAngle = r.number("friction_angle", 0.0, Range{0.0, 90.0, false, true});
+        } else if (m.kind == "granular") {
+            m.frictionAngle = r.number("friction_angle", Range{0.0, 90.0, true, true});
+            m.cohesion = r.number("cohesion", 0.0, Range::nonNegative());
+            // The paper: dry sand is return-mapped; cohesive wet sand is not.
+            m.returnMapping = r.boolean("return_mapping", m.cohesion == 0.0);
+            m.tensionCracking = r.boolean("tension_cracking", true);
+        }
+        if (m.kind != "elastic") {
+            m.dilatancyAngle = r.number("dilatancy_angle", 0.0, Range{0.0, 90.0, false, true});
+            if (m.dilatancyAngle > m.frictionAngle)
+                sceneError(path + ".dilatancy_angle", "= " + std::to_string(m.dilatancyAngle) +
+                                                          " must not exceed friction_angle (" +
+                                                          std::to_string(m.frictionAngle) + ")");
+        }
+    }
     r.finish();
     return m;
 }
@@ -106,6 +136,8 @@ Scene parseScene(const json& document) {
         }
         s.materialIndex = int(found - scene.materials.begin());
         s.velocity = r.vec3("velocity", Vec3d{0.0, 0.0, 0.0});
+        s.rotation = r.vec3("rotation", Vec3d{0.0, 0.0, 0.0});
+        s.angularVelocity = r.vec3("angular_velocity", Vec3d{0.0, 0.0, 0.0});
         s.hydrostatic = r.choice("initial_pressure", "zero", {"zero", "hydrostatic"}) == "hydrostatic";
         r.finish();
         scene.sources.push_back(s);

@@ -12,19 +12,29 @@ namespace mmsim {
 using Vec3d = std::array<double, 3>;
 
 struct ShapeConfig {
-    std::string type;  // "box" | "sphere"
+    std::string type;        // "box" | "sphere" | "cylinder"
     Vec3d min{}, max{};      // box
-    Vec3d center{};          // sphere
-    double radius = 0.0;     // sphere
+    Vec3d center{};          // sphere; cylinder: centre of its base
+    double radius = 0.0;     // sphere, cylinder
+    double height = 0.0;     // cylinder, along +y
 };
 
 struct MaterialConfig {
     std::string name;
-    std::string kind;              // "fluid" (solids come with their module)
+    std::string kind;              // "fluid" | "elastic" | "plastic" | "granular"
     double density = 0.0;          // rest density rho0, kg/m^3
     double speedOfSound = 0.0;     // c0, m/s; resolved from the scene when not given
     double artificialViscosity = 0.0;  // Monaghan alpha
     double viscosity = 0.0;        // kinematic viscosity nu, m^2/s
+    // Solids (elastic, plastic, granular).
+    double youngsModulus = 0.0;    // E, Pa
+    double poissonRatio = 0.0;     // nu
+    double frictionAngle = 0.0;    // phi, degrees
+    double dilatancyAngle = 0.0;   // psi, degrees
+    double cohesion = 0.0;         // k_c, Pa
+    bool returnMapping = false;    // granular: stress scaling onto the cone
+    bool tensionCracking = false;  // granular: no tension beyond the cone's apex
+    double artificialStress = 0.0; // epsilon of Monaghan's artificial stress
 };
 
 struct SourceConfig {
@@ -32,6 +42,8 @@ struct SourceConfig {
     std::string material;
     int materialIndex = 0;
     Vec3d velocity{};
+    Vec3d rotation{};          // orientation, degrees about x, then y, then z, around the shape's centre
+    Vec3d angularVelocity{};   // rad/s about the shape's centre, added to velocity
     bool hydrostatic = false;  // start at the hydrostatic pressure of the source's own depth
 };
 

@@ -11,6 +11,21 @@ namespace mmsim {
 namespace {
 Vec3 toVec3(const Vec3d& v) { return Vec3{float(v[0]), float(v[1]), float(v[2])}; }
 
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+
+/// R = Rz Ry Rx: rotations about x, then y, then z, by the given degrees.
+Mat3 rotationFromDegrees(const Vec3d& deg) {
+    const double a = deg[0] * kDegree, b = deg[1] * kDegree, c = deg[2] * kDegree;
+    const double ca = std::cos(a), sa = std::sin(a), cb = std::cos(b), sb = std::sin(b), cc = std::cos(c), sc = std::sin(c);
+    const double m[3][3] = {{cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa},
+                            {sc * cb, sc * sb * sa + cc * ca, sc * sb * ca - cc * sa},
+                            {-sb, cb * sa, cb * ca}};
+    Mat3 R;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) R.m[i][j] = float(m[i][j]);
+    return R;
+}
+
 /// Index range of lattice points (i + 1/2) dx strictly inside [lo, hi] along one axis.
 void latticeRange(double lo, double hi, double dx, long& first, long& last) {
     first = long(std::ceil(lo / dx - 0.5 - 1e-9));
@@ -18,13 +33,21 @@ void latticeRange(double lo, double hi, double dx, long& first, long& last) {
 }
 }  // namespace
 
+Vec3d shapeCentre(const ShapeConfig& shape) {
+    if (shape.type == "box")
+        return {0.5 * (shape.min[0] + shape.max[0]), 0.5 * (shape.min[1] + shape.max[1]), 0.5 * (shape.min[2] + shape.max[2])};
+    if (shape.type == "cylinder") return {shape.center[0], shape.center[1] + 0.5 * shape.height, shape.center[2]};
+    return shape.center;
+}
+
 std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
     Vec3d lo = shape.min, hi = shape.max;
-    if (shape.type == "sphere")
+    if (shape.type != "box")
         for (int k = 0; k < 3; ++k) {
             lo[k] = shape.center[k] - shape.radius;
             hi[k] = shape.center[k] + shape.radius;
         }
+    if (shape.type == "cylinder") lo[1] = shape.center[1], hi[1] = shape.center[1] + shape.height;
     long first[3], last[3];
     for (int k = 0; k < 3; ++k) latticeRange(lo[k], hi[k], dx, first[k], last[k]);
     std::vector<Vec3> points;
@@ -32,12 +55,9 @@ std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
         for (long y = first[1]; y <= last[1]; ++y)
             for (long x = first[0]; x <= last[0]; ++x) {
                 const Vec3d p{(x + 0.5) * dx, (y + 0.5) * dx, (z + 0.5) * dx};
-                if (shape.type == "sphere") {
-                    const double r2 = (p[0] - shape.center[0]) * (p[0] - shape.center[0]) +
-                                      (p[1] - shape.center[1]) * (p[1] - shape.center[1]) +
-                                      (p[2] - shape.center[2]) * (p[2] - shape.center[2]);
-                    if (r2 > shape.radius * shape.radius) continue;
-                }
+                const double dxc = p[0] - shape.center[0], dyc = p[1] - shape.center[1], dzc = p[2] - shape.center[2];
+                if (shape.type == "sphere" && dxc * dxc + dyc * dyc + dzc * dzc > shape.radius * shape.radius) continue;
+                if (shape.type == "cylinder" && dxc * dxc + dzc * dzc > shape.radius * shape.radius) continue;
                 points.push_back(toVec3(p));
             }
     return points;
@@ -87,12 +107,22 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
 
     std::vector<int> sourceOf;  // source index of each particle, for the initial pressure
     for (const SourceConfig& src : scene.sources) {
-        const std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing);
+        std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing);
         sourceOf.insert(sourceOf.end(), pts.size(), int(&src - scene.sources.data()));
         const float rho0 = float(scene.materials[std::size_t(src.materialIndex)].density);
-        for (const Vec3& p : pts) {
+        const Vec3 centre = toVec3(shapeCentre(src.shape));
+        const Mat3 R = rotationFromDegrees(src.rotation);
+        const Vec3 omega = toVec3(src.angularVelocity);
+        for (Vec3& p : pts) {
+            const Vec3 d = p - centre;
+            const Vec3 r{R.m[0][0] * d.x + R.m[0][1] * d.y + R.m[0][2] * d.z,
+                         R.m[1][0] * d.x + R.m[1][1] * d.y + R.m[1][2] * d.z,
+                         R.m[2][0] * d.x + R.m[2][1] * d.y + R.m[2][2] * d.z};
+            p = centre + r;
+            // u = u0 + omega x (x - c): a rigid spin about the shape's centre.
+            const Vec3 spin{omega.y * r.z - omega.z * r.y, omega.z * r.x - omega.x * r.z, omega.x * r.y - omega.y * r.x};
             s.position.push_back(p);
-            s.velocity.push_back(toVec3(src.velocity));
+            s.velocity.push_back(toVec3(src.velocity) + spin);
             s.mass.push_back(rho0 * latticeVolume);
             s.density.push_back(rho0);
             s.material.push_back(uint32_t(src.materialIndex));
@@ -142,13 +172,35 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
 
     for (const MaterialConfig& m : scene.materials) {
         FluidMaterial f{};
+        SolidMaterial solid{};
+        solid.jaumann = 1;
+        f.pressureFloor = 0.0f;
+        float waveSpeed = 0.0f;
+        if (m.kind != "fluid") {
+            const double E = m.youngsModulus, nu = m.poissonRatio;
+            solid.model = m.kind == "elastic" ? 1 : 2;
+            solid.shearModulus = float(E / (2.0 * (1.0 + nu)));
+            solid.bulkModulus = float(E / (3.0 * (1.0 - 2.0 * nu)));
+            const DruckerPrager dp = druckerPragerConstants(m.frictionAngle * kDegree, m.dilatancyAngle * kDegree, m.cohesion);
+            solid.alpha = dp.alpha;
+            solid.beta = dp.beta;
+            solid.cohesion = dp.gammaC;
+            solid.returnMapping = m.returnMapping ? 1 : 0;
+            solid.artificialStress = float(m.artificialStress);
+            // Solids may carry tension, except granular matter beyond its cone's apex (tension
+            // cracking: p >= -gamma_c / (3 alpha), so p >= 0 for cohesionless sand).
+            f.pressureFloor = -3.0e38f;
+            if (m.kind == "granular" && m.tensionCracking) f.pressureFloor = -solid.cohesion / (3.0f * solid.alpha);
+            // The Tait stiffness must not undercut the material's own: c0 >= the P-wave speed.
+            waveSpeed = float(std::sqrt((solid.bulkModulus + 4.0 / 3.0 * solid.shearModulus) / m.density));
+        }
         f.restDensity = float(m.density);
-        f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : 10.0f * expected;
+        f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : std::max(10.0f * expected, waveSpeed);
         f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / 7.0f;
         f.artificialViscosity = float(m.artificialViscosity);
         f.kinematicViscosity = float(m.viscosity);
-        f.clampNegativePressure = m.kind == "fluid" ? 1 : 0;
         s.materials.push_back(f);
+        s.solids.push_back(solid);
     }
 
     // Sources at rest in a container start at their hydrostatic pressure, p = rho0 |g| depth

@@ -9,6 +9,9 @@ namespace mmsim {
 
 SimulationSetup buildSetup(const Scene& scene, Backend backend);
 
+/// The centre a shape rotates about.
+Vec3d shapeCentre(const ShapeConfig& shape);
+
 /// Points of the lattice {origin + (i + 1/2) dx} inside a shape.
 std::vector<Vec3> sampleShape(const ShapeConfig& shape, double spacing);
 

@@ -17,7 +17,8 @@ struct FluidMaterial {
     float soundSpeed;           // c0 (m/s)
     float artificialViscosity;  // Monaghan alpha (dimensionless)
     float kinematicViscosity;   // nu (m^2/s)
-    int clampNegativePressure;  // 1 for liquids: a free surface must not pull (tensile instability)
+    float pressureFloor;        // p >= floor: 0 for liquids (a free surface must not pull), the cone
+                                // apex for granular tension cracking, -FLT_MAX for elastic solids
 };
 
 /// Static boundary particles: sampled walls, floors and boxes.
@@ -37,9 +38,8 @@ MM_INLINE float taitPressure(const FluidMaterial& m, float rho) {
     const float r = rho / m.restDensity;
     const float r2 = r * r;
     const float r7 = r2 * r2 * r2 * r;
-    float p = m.taitStiffness * (r7 - 1.0f);
-    if (m.clampNegativePressure && p < 0.0f) p = 0.0f;
-    return p;
+    const float p = m.taitStiffness * (r7 - 1.0f);
+    return p > m.pressureFloor ? p : m.pressureFloor;
 }
 
 struct DensityRateArgs {
@@ -199,12 +199,12 @@ struct WallPressureArgs {
 /// equation 27, wall acceleration zero):
 ///   p_b = (sum_f p_f W_bf + g . sum_f rho_f (x_b - x_f) W_bf) / sum_f W_bf,
 /// and its density ratio (p_b / B + 1)^(1/7) through the Tait equation with the neighbours'
-/// mean stiffness. Without fluid neighbours the wall is at rest: p_b = 0, ratio 1.
+/// mean stiffness. A wall pushes but never pulls: p_b >= 0, also against a solid in tension.
+/// Without neighbours the wall is at rest: p_b = 0, ratio 1.
 MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
     const Vec3 xb = a.boundary.position[b];
     const float H2 = a.kernel.H * a.kernel.H;
     float sumW = 0.0f, sumP = 0.0f, sumB = 0.0f;
-    int clamp = 0;
     Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
         const float w = cubicW(a.kernel, sqrtf(r2));
@@ -213,12 +213,11 @@ MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
         sumP += a.pressure[f] * w;
         sumB += m.taitStiffness * w;
         sumRhoR += (a.density[f] * w) * xbf;
-        clamp |= m.clampNegativePressure;
     });
     float p = 0.0f, ratio = 1.0f;
     if (sumW > 0.0f) {
         p = (sumP + dot(a.gravity, sumRhoR)) / sumW;
-        if (clamp && p < 0.0f) p = 0.0f;
+        if (p < 0.0f) p = 0.0f;
         const float base = p / (sumB / sumW) + 1.0f;
         ratio = base > 0.0f ? powf(base, 1.0f / 7.0f) : 0.0f;
     }

@@ -8,6 +8,7 @@
 #include "kernels/integrate.h"
 #include "solver/errors.h"
 #include "solver/launch.h"
+#include "solver/stress_module.h"
 #include "solver/wcsph_module.h"
 
 namespace mmsim {
@@ -49,6 +50,9 @@ Simulation::Simulation(const SimulationSetup& s)
     particles_.uploadWords(field::mass, words(s.mass));
     particles_.uploadWords(field::id, ids);
     particles_.uploadWords(field::material, s.material);
+    if (particles_.has(field::stress))
+        particles_.uploadWords(field::stress, s.stress.empty() ? std::vector<uint32_t>(std::size_t(n) * 6, 0u)
+                                                                : words(s.stress));
 
     boundary_.addField({field::position, FieldType::Float32, 3, "m", "boundary particle centre"});
     boundary_.addField({field_boundary::volume, FieldType::Float32, 1, "m^3", "boundary particle volume"});
@@ -67,6 +71,8 @@ Simulation::Simulation(const SimulationSetup& s)
 std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSetup& s) {
     std::vector<std::unique_ptr<Module>> modules;
     modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials, s.deltaSph));
+    if (StressModule::needed(s.solids))
+        modules.push_back(std::make_unique<StressModule>(s.backend, s.solids, s.particleSpacing));
     return modules;
 }
 

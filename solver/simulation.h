@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "kernels/elastoplastic.h"
 #include "solver/module.h"
 #include "solver/neighbour_grid.h"
 
@@ -28,12 +29,15 @@ struct SimulationSetup {
     Vec3 domainLower{}, domainUpper{};
     TimeStepLimits timeStep;
     std::vector<FluidMaterial> materials;
+    std::vector<SolidMaterial> solids;  // one per material; model 0 for fluids
     float deltaSph = 0.1f;  // delta-SPH density diffusion coefficient
 
     // Simulated particles.
     std::vector<Vec3> position, velocity;
     std::vector<float> mass, density;
     std::vector<uint32_t> material;
+
+    std::vector<SymTensor> stress;  // initial deviatoric stress; empty = zero
 
     // Static boundary particles.
     std::vector<Vec3> boundaryPosition;
