@@ -24,5 +24,5 @@ tail -2 "$logs/unit.log"
 tests/cli_test.sh "$mmsim" . >"$logs/cli.log" 2>&1 || status=1
 tail -1 "$logs/cli.log"
 BENCH_STEPS=${BENCH_STEPS:-200} scripts/bench.sh "$mmsim" cuda 2>"$logs/bench_cuda.err" | tee "$logs/bench_cuda.json" || status=1
-BENCH_CASES=100k BENCH_STEPS=20 scripts/bench.sh "$mmsim" cpu 2>"$logs/bench_cpu.err" | tee "$logs/bench_cpu.json" || status=1
+BENCH_CASES="100k jelly" BENCH_STEPS=20 scripts/bench.sh "$mmsim" cpu 2>"$logs/bench_cpu.err" | tee "$logs/bench_cpu.json" || status=1
 exit $status

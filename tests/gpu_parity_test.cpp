@@ -7,11 +7,13 @@
 //    within 1e-6 relative (one step of a rate that is itself a small difference).
 //  - After 400 steps (0.05 s of collapse) rounding has grown through the dynamics, but the flow
 //    is smooth: positions within 1 % of the particle spacing, and the front within 0.5 %.
+// The jelly (elastic and plastic solids, stress module) is held to the same bounds.
 // Tagged [gpu]: it needs a CUDA device (ctest label gpu).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
 
+#include "solver/stress_module.h"
 #include "tests/validation_support.h"
 
 using namespace mmsim;
@@ -41,16 +43,15 @@ double maxDifference(const Simulation& a, const Simulation& b, const char* name,
     if (scale) *scale = largest;
     return worst;
 }
-}  // namespace
 
-TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
+/// Steps a scene on both backends with the CPU's time steps and compares them (see the top).
+void checkParity(const Scene& scene, int steps) {
     REQUIRE(cudaAvailable());
-    const Scene scene = test::loadConfig("dam_break.json");
     const double dx = scene.simulation.particleSpacing;
     Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
     cpu.initialize();
     gpu.initialize();
-    WARN("device: " << deviceName(Backend::Cuda));
+    WARN(scene.name << " on " << deviceName(Backend::Cuda) << ", " << cpu.particles().size() << " particles");
 
     float dt = cpu.chooseTimeStep();
     CHECK(gpu.chooseTimeStep() == Approx(dt).epsilon(1e-5));
@@ -63,7 +64,7 @@ TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
     CHECK(da < 1e-4 * aScale);
     CHECK(drho < 1e-6 * rhoScale);
 
-    for (int s = 0; s < 400; ++s) {
+    for (int s = 0; s < steps; ++s) {
         dt = cpu.chooseTimeStep();
         cpu.step(dt);
         gpu.step(dt);
@@ -72,8 +73,24 @@ TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
     double frontCpu = 0.0, frontGpu = 0.0;
     for (const Vec3& p : test::positionsOf(cpu)) frontCpu = std::max(frontCpu, double(p.x));
     for (const Vec3& p : test::positionsOf(gpu)) frontGpu = std::max(frontGpu, double(p.x));
-    WARN("after 401 steps (t = " << cpu.time() << " s): max position difference " << dxMax / dx
-                                 << " spacings; fronts " << frontCpu << " / " << frontGpu << " m");
+    WARN("after " << steps + 1 << " steps (t = " << cpu.time() << " s): max position difference " << dxMax / dx
+                  << " spacings; fronts " << frontCpu << " / " << frontGpu << " m");
     CHECK(dxMax < 0.01 * dx);
-    CHECK(std::fabs(frontCpu - frontGpu) < 0.005 * frontCpu);
+    CHECK(std::fabs(frontCpu - frontGpu) < 0.005 * std::fabs(frontCpu));
+    if (cpu.particles().has(field::stress)) {
+        double sScale = 0.0;
+        const double ds = maxDifference(cpu, gpu, field::stress, &sScale);
+        WARN("stress: max difference " << ds << " Pa of " << sScale << " Pa");
+        CHECK(ds < 1e-2 * sScale);
+    }
+}
+}  // namespace
+
+TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
+    checkParity(test::loadConfig("dam_break.json"), 400);
+}
+
+TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") {
+    // Coarser than the scene's own spacing; 1500 steps reach the impact on the floor.
+    checkParity(test::loadConfig("jelly.json", {"simulation.particle_spacing=0.008"}), 1500);
 }
