@@ -52,6 +52,7 @@ set(DEVICE_SOURCES
   solver/neighbour_grid.cpp
   solver/wcsph_module.cpp
   solver/stress_module.cpp
+  solver/fixed_module.cpp
   solver/simulation.cpp
 )
 set(HOST_SOURCES

@@ -139,6 +139,7 @@ Scene parseScene(const json& document) {
         s.rotation = r.vec3("rotation", Vec3d{0.0, 0.0, 0.0});
         s.angularVelocity = r.vec3("angular_velocity", Vec3d{0.0, 0.0, 0.0});
         s.hydrostatic = r.choice("initial_pressure", "zero", {"zero", "hydrostatic"}) == "hydrostatic";
+        s.fixed = r.boolean("fixed", false);
         r.finish();
         scene.sources.push_back(s);
         out["sources"].push_back(item);

@@ -45,6 +45,7 @@ struct SourceConfig {
     Vec3d rotation{};          // orientation, degrees about x, then y, then z, around the shape's centre
     Vec3d angularVelocity{};   // rad/s about the shape's centre, added to velocity
     bool hydrostatic = false;  // start at the hydrostatic pressure of the source's own depth
+    bool fixed = false;        // particles held still (clamps, supports that carry stress)
 };
 
 struct BoundaryConfig {

@@ -103,7 +103,6 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
 
     // Each lattice particle stands for one cell of the lattice: V = dx^3, m = rho0 dx^3.
     const float latticeVolume = float(sim.particleSpacing * sim.particleSpacing * sim.particleSpacing);
-    s.deltaSph = float(sim.deltaSph);
 
     std::vector<int> sourceOf;  // source index of each particle, for the initial pressure
     for (const SourceConfig& src : scene.sources) {
@@ -122,12 +121,14 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             // u = u0 + omega x (x - c): a rigid spin about the shape's centre.
             const Vec3 spin{omega.y * r.z - omega.z * r.y, omega.z * r.x - omega.x * r.z, omega.x * r.y - omega.y * r.x};
             s.position.push_back(p);
-            s.velocity.push_back(toVec3(src.velocity) + spin);
+            s.velocity.push_back(src.fixed ? Vec3{0, 0, 0} : toVec3(src.velocity) + spin);
             s.mass.push_back(rho0 * latticeVolume);
             s.density.push_back(rho0);
             s.material.push_back(uint32_t(src.materialIndex));
         }
     }
+    if (std::any_of(scene.sources.begin(), scene.sources.end(), [](const SourceConfig& c) { return c.fixed; }))
+        for (int source : sourceOf) s.fixed.push_back(scene.sources[std::size_t(source)].fixed ? 1u : 0u);
     for (const BoundaryConfig& b : scene.boundaries) {
         const std::vector<Vec3> pts = sampleBoundary(b, sim.particleSpacing);
         s.boundaryPosition.insert(s.boundaryPosition.end(), pts.begin(), pts.end());
@@ -175,7 +176,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         SolidMaterial solid{};
         solid.jaumann = 1;
         f.pressureFloor = 0.0f;
-        float waveSpeed = 0.0f;
+        float bulkSpeed = 0.0f;
         if (m.kind != "fluid") {
             const double E = m.youngsModulus, nu = m.poissonRatio;
             solid.model = m.kind == "elastic" ? 1 : 2;
@@ -191,14 +192,19 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             // cracking: p >= -gamma_c / (3 alpha), so p >= 0 for cohesionless sand).
             f.pressureFloor = -3.0e38f;
             if (m.kind == "granular" && m.tensionCracking) f.pressureFloor = -solid.cohesion / (3.0f * solid.alpha);
-            // The Tait stiffness must not undercut the material's own: c0 >= the P-wave speed.
-            waveSpeed = float(std::sqrt((solid.bulkModulus + 4.0 / 3.0 * solid.shearModulus) / m.density));
+            // The Tait equation is the solid's volumetric law: its bulk modulus rho0 c0^2 is K,
+            // so c0 = sqrt(K / rho0). The time step must resolve the faster P wave.
+            bulkSpeed = float(std::sqrt(solid.bulkModulus / m.density));
+            s.maxSignalSpeed = std::max(
+                s.maxSignalSpeed, float(std::sqrt((solid.bulkModulus + 4.0 / 3.0 * solid.shearModulus) / m.density)));
         }
         f.restDensity = float(m.density);
-        f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : std::max(10.0f * expected, waveSpeed);
+        f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : m.kind == "fluid" ? 10.0f * expected : bulkSpeed;
+        s.maxSignalSpeed = std::max(s.maxSignalSpeed, f.soundSpeed);
         f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / 7.0f;
         f.artificialViscosity = float(m.artificialViscosity);
         f.kinematicViscosity = float(m.viscosity);
+        f.densityDiffusion = m.kind == "fluid" ? float(sim.deltaSph) : 0.0f;
         s.materials.push_back(f);
         s.solids.push_back(solid);
     }

@@ -17,6 +17,8 @@ struct FluidMaterial {
     float soundSpeed;           // c0 (m/s)
     float artificialViscosity;  // Monaghan alpha (dimensionless)
     float kinematicViscosity;   // nu (m^2/s)
+    float densityDiffusion;     // delta of delta-SPH for liquids (0.1: Molteni & Colagrossi); 0 for
+                                // solids, whose density must follow their compression
     float pressureFloor;        // p >= floor: 0 for liquids (a free surface must not pull), the cone
                                 // apex for granular tension cracking, -FLT_MAX for elastic solids
 };
@@ -53,7 +55,6 @@ struct DensityRateArgs {
     BoundaryView boundary;
     KernelParams kernel;
     Vec3 gravity;
-    float deltaCoefficient;  // delta of delta-SPH (0.1 is Molteni & Colagrossi's value; 0 = off)
     float* densityRate;
 };
 
@@ -64,7 +65,9 @@ struct DensityRateArgs {
 /// 2009), psi_ij = 2 (rho_ji - rho_ji^H) x_ji / (r^2 + 0.01 h^2), where the hydrostatic density
 /// difference rho_ji^H = rho0 g . x_ji / c0^2 is taken out (Fourtakas et al. 2019) so that the
 /// diffusion does not erode a fluid at rest, and the difference is of density over rest density
-/// so that it does not diffuse across an interface between materials.
+/// so that it does not diffuse across an interface between materials. Only pairs of one
+/// material diffuse, and only liquids: in a bent solid beam the density gradient across the
+/// section is the bending stiffness's volumetric part, which diffusion would erase.
 /// Continuity rather than summation: pressure then follows compression alone and not the
 /// particles' arrangement. With c0 = 10 u_max a fluid is compressed by about 0.5 %, and the
 /// summation's density error under disorder is of the same size, i.e. 100 % of rho g H; the
@@ -88,14 +91,15 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const float ratioj = rhoj / a.materials[a.material[j]].restDensity;
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
-        diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
+        if (a.material[j] == a.material[i])
+            diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
     });
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             divergence += a.boundary.volume[b] * dot(vi, cubicGradW(a.kernel, xib, sqrtf(r2)));
         });
-    a.densityRate[i] = rhoi * divergence + a.deltaCoefficient * h * mi.soundSpeed * diffusion;
+    a.densityRate[i] = rhoi * divergence + mi.densityDiffusion * h * mi.soundSpeed * diffusion;
 }
 
 /// rho_{n+1} = rho_n + dt D rho(x_{n+1}, u_{n+1/2}): the density drifts with the half-step

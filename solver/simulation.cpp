@@ -8,6 +8,7 @@
 #include "kernels/integrate.h"
 #include "solver/errors.h"
 #include "solver/launch.h"
+#include "solver/fixed_module.h"
 #include "solver/stress_module.h"
 #include "solver/wcsph_module.h"
 
@@ -26,7 +27,8 @@ Simulation::Simulation(const SimulationSetup& s)
       grid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius),
       boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), speed_(s.backend, 0),
       accel_(s.backend, 0) {
-    for (const FluidMaterial& m : s.materials) maxSoundSpeed_ = std::max(maxSoundSpeed_, m.soundSpeed);
+    maxSignalSpeed_ = s.maxSignalSpeed;
+    for (const FluidMaterial& m : s.materials) maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
     modules_ = makeModules(s);
 
     for (const FieldSpec& f : coreFieldSpecs()) particles_.addField(f);
@@ -50,6 +52,7 @@ Simulation::Simulation(const SimulationSetup& s)
     particles_.uploadWords(field::mass, words(s.mass));
     particles_.uploadWords(field::id, ids);
     particles_.uploadWords(field::material, s.material);
+    if (particles_.has(field::fixed)) particles_.uploadWords(field::fixed, s.fixed);
     if (particles_.has(field::stress))
         particles_.uploadWords(field::stress, s.stress.empty() ? std::vector<uint32_t>(std::size_t(n) * 6, 0u)
                                                                 : words(s.stress));
@@ -70,9 +73,10 @@ Simulation::Simulation(const SimulationSetup& s)
 
 std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSetup& s) {
     std::vector<std::unique_ptr<Module>> modules;
-    modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials, s.deltaSph));
+    modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials));
     if (StressModule::needed(s.solids))
         modules.push_back(std::make_unique<StressModule>(s.backend, s.solids, s.particleSpacing));
+    if (std::count(s.fixed.begin(), s.fixed.end(), 1u) > 0) modules.push_back(std::make_unique<FixedModule>());
     return modules;
 }
 
@@ -151,7 +155,7 @@ float Simulation::chooseTimeStep() {
     }
     const float h = 0.5f * kernel_.H;
     float dt = limits_.dtMax;
-    dt = std::min(dt, limits_.cfl * h / (maxSoundSpeed_ + vmax));
+    dt = std::min(dt, limits_.cfl * h / (maxSignalSpeed_ + vmax));
     if (amax > 0.0f) dt = std::min(dt, limits_.forceFactor * std::sqrt(h / amax));
     const StepContext ctx = context(0.0f);
     for (const auto& m : modules_) dt = std::min(dt, m->maxTimeStep(ctx));

@@ -30,7 +30,7 @@ struct SimulationSetup {
     TimeStepLimits timeStep;
     std::vector<FluidMaterial> materials;
     std::vector<SolidMaterial> solids;  // one per material; model 0 for fluids
-    float deltaSph = 0.1f;  // delta-SPH density diffusion coefficient
+    float maxSignalSpeed = 0.0f;        // fastest wave (sound in fluids, P wave in solids), m/s
 
     // Simulated particles.
     std::vector<Vec3> position, velocity;
@@ -38,6 +38,7 @@ struct SimulationSetup {
     std::vector<uint32_t> material;
 
     std::vector<SymTensor> stress;  // initial deviatoric stress; empty = zero
+    std::vector<uint32_t> fixed;    // 1 for particles held still; empty = none
 
     // Static boundary particles.
     std::vector<Vec3> boundaryPosition;
@@ -68,7 +69,7 @@ public:
     const ParticleStore& boundaryParticles() const { return boundary_; }
     Backend backend() const { return backend_; }
     std::vector<std::string> moduleNames() const;
-    float maxSoundSpeed() const { return maxSoundSpeed_; }
+    float maxSignalSpeed() const { return maxSignalSpeed_; }
 
     /// The modules a setup turns on, in step order.
     static std::vector<std::unique_ptr<Module>> makeModules(const SimulationSetup& setup);
@@ -83,7 +84,7 @@ private:
     KernelParams kernel_;
     Vec3 gravity_;
     TimeStepLimits limits_;
-    float maxSoundSpeed_ = 0.0f;
+    float maxSignalSpeed_ = 0.0f;
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<std::unique_ptr<Module>> modules_;

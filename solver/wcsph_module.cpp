@@ -6,8 +6,8 @@
 
 namespace mmsim {
 
-WcsphModule::WcsphModule(Backend backend, const std::vector<FluidMaterial>& materials, float deltaCoefficient)
-    : materials_(backend, 0), newRate_(backend, 0), deltaCoefficient_(deltaCoefficient) {
+WcsphModule::WcsphModule(Backend backend, const std::vector<FluidMaterial>& materials)
+    : materials_(backend, 0), newRate_(backend, 0) {
     materials_.upload(materials);
     for (const FluidMaterial& m : materials) maxKinematicViscosity_ = std::max(maxKinematicViscosity_, m.kinematicViscosity);
 }
@@ -18,7 +18,7 @@ void WcsphModule::computeState(StepContext& ctx) {
     if (newRate_.size() < std::size_t(n)) newRate_.resize(std::size_t(p.capacity()));
     DensityRateArgs rate{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                          p.get<float>(field::density), p.get<uint32_t>(field::material), materials_.data(),
-                         ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, deltaCoefficient_, newRate_.data()};
+                         ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, newRate_.data()};
     parallelFor(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
 
     float* density = p.get<float>(field::density);

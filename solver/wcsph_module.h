@@ -10,7 +10,7 @@ namespace mmsim {
 
 class WcsphModule : public Module {
 public:
-    WcsphModule(Backend backend, const std::vector<FluidMaterial>& materials, float deltaCoefficient);
+    WcsphModule(Backend backend, const std::vector<FluidMaterial>& materials);
     std::string name() const override { return "wcsph"; }
     void computeState(StepContext& ctx) override;
     void addForces(StepContext& ctx) override;
@@ -20,7 +20,6 @@ public:
 private:
     DeviceArray<FluidMaterial> materials_;
     DeviceArray<float> newRate_;  // D rho, kept apart so the diffusion term reads the old densities
-    float deltaCoefficient_;
     float maxKinematicViscosity_ = 0.0f;
 };
 

@@ -9,6 +9,7 @@ add_executable(mmsim_tests
   gpu_parity_test.cpp
   simulation_test.cpp
   elastoplastic_test.cpp
+  cantilever_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)

@@ -7,7 +7,11 @@
 //    within 1e-6 relative (one step of a rate that is itself a small difference).
 //  - After 400 steps (0.05 s of collapse) rounding has grown through the dynamics, but the flow
 //    is smooth: positions within 1 % of the particle spacing, and the front within 0.5 %.
-// The jelly (elastic and plastic solids, stress module) is held to the same bounds.
+// The jelly (elastic and plastic solids, stress module) is held to the same bounds in free
+// fall. Through its impact on the floor, contact and plastic yield are switches: rounding flips
+// single particles to the other side of them, so particles may then differ by up to a spacing
+// while the bodies agree: each jelly's centre of mass within 1 % of a spacing, the RMS particle
+// difference within 5 % of a spacing.
 // Tagged [gpu]: it needs a CUDA device (ctest label gpu).
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -45,10 +49,8 @@ double maxDifference(const Simulation& a, const Simulation& b, const char* name,
 }
 
 /// Steps a scene on both backends with the CPU's time steps and compares them (see the top).
-void checkParity(const Scene& scene, int steps) {
-    REQUIRE(cudaAvailable());
+void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu) {
     const double dx = scene.simulation.particleSpacing;
-    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
     cpu.initialize();
     gpu.initialize();
     WARN(scene.name << " on " << deviceName(Backend::Cuda) << ", " << cpu.particles().size() << " particles");
@@ -87,10 +89,44 @@ void checkParity(const Scene& scene, int steps) {
 }  // namespace
 
 TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
-    checkParity(test::loadConfig("dam_break.json"), 400);
+    REQUIRE(cudaAvailable());
+    const Scene scene = test::loadConfig("dam_break.json");
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    checkParity(scene, 400, cpu, gpu);
 }
 
 TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") {
-    // Coarser than the scene's own spacing; 1500 steps reach the impact on the floor.
-    checkParity(test::loadConfig("jelly.json", {"simulation.particle_spacing=0.008"}), 1500);
+    REQUIRE(cudaAvailable());
+    // Coarser than the scene's own spacing. 700 steps: free fall; to 1500: through the impact.
+    const Scene scene = test::loadConfig("jelly.json", {"simulation.particle_spacing=0.008"});
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    checkParity(scene, 700, cpu, gpu);
+    for (int s = 0; s < 800; ++s) {
+        const float dt = cpu.chooseTimeStep();
+        cpu.step(dt);
+        gpu.step(dt);
+    }
+    const double dx = scene.simulation.particleSpacing;
+    const auto xc = byId(cpu, field::position), xg = byId(gpu, field::position);
+    const std::vector<uint32_t> mat = cpu.particles().downloadWords(field::material);
+    const std::vector<uint32_t> ids = cpu.particles().downloadWords(field::id);
+    std::map<uint32_t, uint32_t> materialOf;
+    for (std::size_t i = 0; i < ids.size(); ++i) materialOf[ids[i]] = mat[i];
+    double sumSq = 0.0, com[3][2][3] = {};
+    int count[3] = {0, 0, 0};
+    for (const auto& [id, a] : xc) {
+        const std::vector<float>& b = xg.at(id);
+        const uint32_t m = materialOf.at(id);
+        ++count[m];
+        for (int k = 0; k < 3; ++k) {
+            sumSq += (double(a[k]) - b[k]) * (double(a[k]) - b[k]);
+            com[m][0][k] += a[k];
+            com[m][1][k] += b[k];
+        }
+    }
+    const double rms = std::sqrt(sumSq / double(xc.size()));
+    WARN("after the impact (t = " << cpu.time() << " s): RMS particle difference " << rms / dx << " spacings");
+    CHECK(rms < 0.05 * dx);
+    for (int m = 0; m < 3; ++m)
+        for (int k = 0; k < 3; ++k) CHECK(std::fabs(com[m][0][k] - com[m][1][k]) / count[m] < 0.01 * dx);
 }

@@ -1,0 +1,82 @@
+// Elastic cantilever (after Gray, Monaghan & Swift 2001): a beam of square section h, length
+// L = 10 h, clamped at one end (a block of held particles of the same material), set moving in
+// its first bending mode. Its period must match Euler-Bernoulli theory,
+//   omega_1 = (1.8751 / L)^2 sqrt(E I / (rho A)),  I / A = h^2 / 12,
+// within 5 %: shear and rotary inertia lower the true frequency of a beam this slender by
+// about 1 %, the clamp's compliance a little more; the rest is the method's error.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "tests/validation_support.h"
+
+using namespace mmsim;
+
+TEST_CASE("cantilever beam oscillates at its first-mode frequency within 5 %", "[validation][solid]") {
+    const double L = 0.2, h = 0.02, E = 2e6, nu = 0.3, rho = 1000.0, dx = h / 6.0;
+    nlohmann::json j = nlohmann::json::parse(R"({
+      "name": "cantilever",
+      "simulation": {"particle_spacing": 0.0033333333, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "materials": {"beam": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e6, "poisson_ratio": 0.3}},
+      "sources": [
+        {"shape": "box", "min": [-0.03333333, 0, 0], "max": [0, 0.02, 0.02], "material": "beam", "fixed": true},
+        {"shape": "box", "min": [0, 0, 0], "max": [0.2, 0.02, 0.02], "material": "beam"}
+      ]
+    })");
+    const Scene scene = parseScene(j);
+    SimulationSetup setup = buildSetup(scene, Backend::Cpu);
+
+    // First-mode shape f(x) (clamped-free, kL = 1.8751), normalised to 1 at the tip.
+    const double kL = 1.87510407, k = kL / L;
+    const double sigma = (std::cos(kL) + std::cosh(kL)) / (std::sin(kL) + std::sinh(kL));
+    auto mode = [&](double x) {
+        return (std::cos(k * x) - std::cosh(k * x)) - sigma * (std::sin(k * x) - std::sinh(k * x));
+    };
+    const double tipShape = mode(L), V0 = 0.02;  // m/s at the tip: amplitude about h / 20
+    for (std::size_t i = 0; i < setup.position.size(); ++i)
+        if (setup.fixed[i] == 0) setup.velocity[i].y = float(V0 * mode(setup.position[i].x) / tipShape);
+
+    const double omega = (kL / L) * (kL / L) * std::sqrt(E * h * h / (12.0 * rho));
+    const double period = 2.0 * 3.14159265358979 / omega;
+    Simulation sim(setup);
+    sim.initialize();
+
+    // The tip: the particles of the beam's last layer at the start, followed by id.
+    std::vector<uint32_t> tip;
+    {
+        const std::vector<Vec3> x = test::positionsOf(sim);
+        const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
+        for (std::size_t i = 0; i < x.size(); ++i)
+            if (x[i].x > L - dx) tip.push_back(ids[i]);
+    }
+    auto tipDeflection = [&]() {
+        const std::vector<Vec3> x = test::positionsOf(sim);
+        const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
+        std::vector<float> yById(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) yById[ids[i]] = x[i].y;
+        double sum = 0.0;
+        for (uint32_t id : tip) sum += yById[id];
+        return sum / double(tip.size());
+    };
+    const double rest = tipDeflection();
+    // Sample the tip and find the upward zero crossing that ends the first period.
+    double tPrev = 0.0, yPrev = 0.0, measured = 0.0, peak = 0.0;
+    bool wentDown = false;
+    for (int s = 1; s <= 260 && measured == 0.0; ++s) {
+        const double t = s * period / 200.0;
+        sim.advanceTo(t);
+        const double y = tipDeflection() - rest;
+        peak = std::max(peak, y);
+        if (yPrev > 0.0 && y <= 0.0) wentDown = true;
+        if (wentDown && yPrev < 0.0 && y >= 0.0) measured = tPrev + (t - tPrev) * (-yPrev) / (y - yPrev);
+        tPrev = t;
+        yPrev = y;
+    }
+    INFO("analytic period " << period << " s, measured " << measured << " s, tip amplitude " << peak
+                            << " m (V0 / omega = " << V0 / omega << " m), nu = " << nu);
+    REQUIRE(measured > 0.0);
+    CHECK(std::fabs(measured - period) / period < 0.05);
+    // It is a bending oscillation of the expected size, not a drift: the amplitude is within a
+    // factor 1.5 of the linear theory's V0 / omega.
+    CHECK(peak > V0 / omega / 1.5);
+    CHECK(peak < V0 / omega * 1.5);
+}
