@@ -158,6 +158,7 @@ Scene parseScene(const json& document) {
             b.openSides = b.mode == "container" ? r.stringList("open", kSides) : std::vector<std::string>{};
             b.layers = r.integer("layers", 3, Range::closed(1, 10));
             b.viscosity = r.number("viscosity", 0.0, Range::closed(0.0, 10.0));
+            b.friction = r.number("friction", 0.0, Range::closed(0.0, 10.0));
             r.finish();
             scene.boundaries.push_back(b);
             out["boundaries"].push_back(item);

@@ -54,6 +54,7 @@ struct BoundaryConfig {
     std::vector<std::string> openSides;  // container sides left open: "+x", "-x", "+y", ...
     int layers = 3;
     double viscosity = 0.0;              // Monaghan alpha against this boundary; 0 = free slip
+    double friction = 0.0;               // Coulomb friction coefficient mu against this boundary
 };
 
 struct SimulationConfig {

@@ -134,6 +134,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         s.boundaryPosition.insert(s.boundaryPosition.end(), pts.begin(), pts.end());
         s.boundaryVolume.insert(s.boundaryVolume.end(), pts.size(), latticeVolume);
         s.boundaryViscosity.insert(s.boundaryViscosity.end(), pts.size(), float(b.viscosity));
+        s.boundaryFriction.insert(s.boundaryFriction.end(), pts.size(), float(b.friction));
     }
 
     // Bounds of everything, for the domain and for the speed of sound.
@@ -192,16 +193,18 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             // cracking: p >= -gamma_c / (3 alpha), so p >= 0 for cohesionless sand).
             f.pressureFloor = -3.0e38f;
             if (m.kind == "granular" && m.tensionCracking) f.pressureFloor = -solid.cohesion / (3.0f * solid.alpha);
-            // The Tait equation is the solid's volumetric law: its bulk modulus rho0 c0^2 is K,
-            // so c0 = sqrt(K / rho0). The time step must resolve the faster P wave.
-            bulkSpeed = float(std::sqrt(solid.bulkModulus / m.density));
-            s.maxSignalSpeed = std::max(
-                s.maxSignalSpeed, float(std::sqrt((solid.bulkModulus + 4.0 / 3.0 * solid.shearModulus) / m.density)));
+            // The equation of state is the solid's volumetric law: its bulk modulus rho0 c0^2 is
+            // K, c0 = sqrt(K / rho0), unless that breaks the weak-compressibility bound c0 >=
+            // 10 u_max (a soft jelly). The time step must resolve the faster P wave.
+            bulkSpeed = std::max(10.0f * expected, float(std::sqrt(solid.bulkModulus / m.density)));
         }
         f.restDensity = float(m.density);
+        f.eosExponent = m.kind == "fluid" ? 7 : 1;
         f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : m.kind == "fluid" ? 10.0f * expected : bulkSpeed;
-        s.maxSignalSpeed = std::max(s.maxSignalSpeed, f.soundSpeed);
-        f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / 7.0f;
+        // Fastest wave: sound in a liquid; in a solid the P wave of bulk rho0 c0^2 and shear G.
+        s.maxSignalSpeed = std::max(s.maxSignalSpeed, std::sqrt(f.soundSpeed * f.soundSpeed +
+                                                                4.0f / 3.0f * solid.shearModulus / f.restDensity));
+        f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / float(f.eosExponent);
         f.artificialViscosity = float(m.artificialViscosity);
         f.kinematicViscosity = float(m.viscosity);
         f.densityDiffusion = m.kind == "fluid" ? float(sim.deltaSph) : 0.0f;
@@ -222,7 +225,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             const FluidMaterial& m = s.materials[s.material[i]];
             const float depth = dot(s.position[i], down) - top[std::size_t(sourceOf[i])] + 0.5f * s.particleSpacing;
             const float p = m.restDensity * g * depth;
-            s.density[i] = m.restDensity * std::pow(p / m.taitStiffness + 1.0f, 1.0f / 7.0f);
+            s.density[i] = m.restDensity * std::pow(p / m.taitStiffness + 1.0f, 1.0f / float(m.eosExponent));
         }
     }
     return s;

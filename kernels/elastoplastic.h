@@ -53,7 +53,8 @@ struct VelocityGradientArgs {
 /// neighbours of the same material, and L_i = [sum_j V_j (x_j - x_i) (x) grad W_ij]^-1 the
 /// first-order correction (Bonet & Lok 1999), so that a linear velocity field is differentiated
 /// exactly even where the neighbourhood is cut by a free surface. Where the correction matrix
-/// is near singular (a particle with few neighbours) the uncorrected sum is used.
+/// is near singular (a particle with few neighbours, or neighbours all in one plane: det below
+/// 0.1 or an inverse entry beyond 4) the uncorrected sum is used.
 MM_INLINE void computeVelocityGradient(int i, const VelocityGradientArgs& a) {
     const uint32_t mi = a.material[i];
     if (a.solids[mi].model == 0) {
@@ -70,7 +71,17 @@ MM_INLINE void computeVelocityGradient(int i, const VelocityGradientArgs& a) {
         addOuter(M, -1.0f * xij, grad, Vj);
     });
     const float d = det(M);
-    a.gradient[i] = d > 0.1f ? mul(G, inverse(M, d)) : G;
+    if (d > 0.1f) {
+        const Mat3 Minv = inverse(M, d);
+        float largest = 0.0f;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) largest = fmaxf(largest, fabsf(Minv.m[r][c]));
+        if (largest < 4.0f) {
+            a.gradient[i] = mul(G, Minv);
+            return;
+        }
+    }
+    a.gradient[i] = G;
 }
 
 /// Rate of the deviatoric stress, equations (5), (6), (8), for stress s at pressure p:

@@ -13,7 +13,8 @@ namespace mmsim {
 /// Per-material constants the fluid pass reads; one entry per scene material.
 struct FluidMaterial {
     float restDensity;          // rho0 (kg/m^3)
-    float taitStiffness;        // B = rho0 c0^2 / 7 (Pa)
+    int eosExponent;            // gamma: 7 for liquids (Tait), 1 for solids (linear)
+    float taitStiffness;        // B = rho0 c0^2 / gamma (Pa)
     float soundSpeed;           // c0 (m/s)
     float artificialViscosity;  // Monaghan alpha (dimensionless)
     float kinematicViscosity;   // nu (m^2/s)
@@ -28,19 +29,23 @@ struct BoundaryView {
     const Vec3* position;
     const float* volume;     // V_b (m^3)
     const float* viscosity;  // Monaghan alpha against this wall; 0 = free slip
+    const float* friction;   // Coulomb friction coefficient mu of this wall; 0 = none
     float* pressure;         // p_b, extrapolated from the fluid each step (Pa)
     float* densityRatio;     // rho_b / rho0 from p_b through the Tait equation
     GridView grid;
     int count;
 };
 
-/// Tait equation (Becker & Teschner 2007): p = B ((rho / rho0)^7 - 1). The power is written as
-/// products so that both backends round it the same way.
+/// Tait equation (Becker & Teschner 2007): p = B ((rho / rho0)^gamma - 1), gamma = 7 for
+/// liquids. Solids take gamma = 1, p = rho0 c0^2 (rho / rho0 - 1), the linear equation of state
+/// of Gray et al. 2001: with gamma = 7 the tension a solid can carry saturates at -B = -K / 7,
+/// and a jelly landing on a corner tears apart. The power is written as products so that both
+/// backends round it the same way.
 MM_INLINE float taitPressure(const FluidMaterial& m, float rho) {
     const float r = rho / m.restDensity;
     const float r2 = r * r;
-    const float r7 = r2 * r2 * r2 * r;
-    const float p = m.taitStiffness * (r7 - 1.0f);
+    const float rg = m.eosExponent == 7 ? r2 * r2 * r2 * r : r;
+    const float p = m.taitStiffness * (rg - 1.0f);
     return p > m.pressureFloor ? p : m.pressureFloor;
 }
 
@@ -125,6 +130,7 @@ struct ForceArgs {
     BoundaryView boundary;
     KernelParams kernel;
     Vec3 gravity;
+    float dt;  // the step the accelerations will be applied over (0 at the initial state)
     Vec3* acceleration;
 };
 
@@ -144,7 +150,11 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 ///           - sum_b rho_b V_b (p_i / rho_i^2 + p_b / rho_b^2 + Pi_ib) grad W_ib.
 /// The symmetric pressure form conserves linear momentum; walls act as particles of the
 /// extrapolated pressure p_b (extrapolateWallPressure); the viscous Laplacian is Morris et al.
-/// (1997). Walls are free-slip unless their artificial viscosity is set.
+/// (1997). Walls are free-slip unless their artificial viscosity or friction is set.
+/// Coulomb friction against walls: the walls' push a_n (their pressure terms) sets a limit
+/// mu |a_n| on the tangential deceleration, which opposes the velocity along the wall and is
+/// capped at |u_t| / dt so that it stops a particle but never reverses it. Unlike a wall
+/// viscosity it does not weaken as the spacing shrinks: what a granular floor needs.
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -173,6 +183,8 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc += (a.mass[j] / rhoj * nu * dot(xij, grad) / (r2 + 0.01f * h * h)) * vij;
     });
     if (a.boundary.count > 0) {
+        Vec3 push{0.0f, 0.0f, 0.0f};
+        float mu = 0.0f;
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float r = sqrtf(r2);
@@ -181,8 +193,22 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             const float prb = a.boundary.pressure[b] / (rhob * rhob);
             const float Pi = artificialViscosity(a.boundary.viscosity[b], mi.soundSpeed, 0.5f * (rhoi + rhob), h,
                                                  vi, xib, r2);
-            acc -= (rhob * a.boundary.volume[b] * (pri + prb + Pi)) * grad;
+            const float scale = rhob * a.boundary.volume[b];
+            push -= (scale * (pri + prb)) * grad;
+            acc -= (scale * Pi) * grad;
+            mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
         });
+        acc += push;
+        const float pushLength = length(push);
+        if (mu > 0.0f && a.dt > 0.0f && pushLength > 0.0f) {
+            const Vec3 n = (1.0f / pushLength) * push;
+            const Vec3 vt = vi - dot(vi, n) * n;
+            const float speed = length(vt);
+            if (speed > 0.0f) {
+                const float limit = mu * pushLength, stop = speed / a.dt;
+                acc -= ((limit < stop ? limit : stop) / speed) * vt;
+            }
+        }
     }
     a.acceleration[i] = acc;
 }
@@ -202,13 +228,13 @@ struct WallPressureArgs {
 /// Pressure of a static wall particle, extrapolated from the fluid around it (Adami et al. 2012,
 /// equation 27, wall acceleration zero):
 ///   p_b = (sum_f p_f W_bf + g . sum_f rho_f (x_b - x_f) W_bf) / sum_f W_bf,
-/// and its density ratio (p_b / B + 1)^(1/7) through the Tait equation with the neighbours'
-/// mean stiffness. A wall pushes but never pulls: p_b >= 0, also against a solid in tension.
+/// and its density ratio (p_b / B + 1)^(1/gamma) through the Tait equation with the neighbours'
+/// mean stiffness and mean 1 / gamma. A wall pushes but never pulls: p_b >= 0, also against a solid in tension.
 /// Without neighbours the wall is at rest: p_b = 0, ratio 1.
 MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
     const Vec3 xb = a.boundary.position[b];
     const float H2 = a.kernel.H * a.kernel.H;
-    float sumW = 0.0f, sumP = 0.0f, sumB = 0.0f;
+    float sumW = 0.0f, sumP = 0.0f, sumB = 0.0f, sumInvGamma = 0.0f;
     Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
         const float w = cubicW(a.kernel, sqrtf(r2));
@@ -216,6 +242,7 @@ MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
         sumW += w;
         sumP += a.pressure[f] * w;
         sumB += m.taitStiffness * w;
+        sumInvGamma += w / float(m.eosExponent);
         sumRhoR += (a.density[f] * w) * xbf;
     });
     float p = 0.0f, ratio = 1.0f;
@@ -223,7 +250,7 @@ MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
         p = (sumP + dot(a.gravity, sumRhoR)) / sumW;
         if (p < 0.0f) p = 0.0f;
         const float base = p / (sumB / sumW) + 1.0f;
-        ratio = base > 0.0f ? powf(base, 1.0f / 7.0f) : 0.0f;
+        ratio = base > 0.0f ? powf(base, sumInvGamma / sumW) : 0.0f;
     }
     a.boundary.pressure[b] = p;
     a.boundary.densityRatio[b] = ratio;

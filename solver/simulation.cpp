@@ -17,6 +17,7 @@ namespace mmsim {
 namespace field_boundary {
 inline const char* const volume = "volume";
 inline const char* const viscosity = "viscosity";
+inline const char* const friction = "friction";
 inline const char* const pressure = "pressure";
 inline const char* const densityRatio = "density_ratio";
 }  // namespace field_boundary
@@ -60,6 +61,7 @@ Simulation::Simulation(const SimulationSetup& s)
     boundary_.addField({field::position, FieldType::Float32, 3, "m", "boundary particle centre"});
     boundary_.addField({field_boundary::volume, FieldType::Float32, 1, "m^3", "boundary particle volume"});
     boundary_.addField({field_boundary::viscosity, FieldType::Float32, 1, "1", "artificial viscosity against the wall"});
+    boundary_.addField({field_boundary::friction, FieldType::Float32, 1, "1", "Coulomb friction coefficient"});
     boundary_.addField({field_boundary::pressure, FieldType::Float32, 1, "Pa", "pressure extrapolated from the fluid"});
     boundary_.addField({field_boundary::densityRatio, FieldType::Float32, 1, "1", "density over rest density"});
     const int nb = int(s.boundaryPosition.size());
@@ -69,6 +71,7 @@ Simulation::Simulation(const SimulationSetup& s)
     boundary_.uploadWords(field::position, words(s.boundaryPosition));
     boundary_.uploadWords(field_boundary::volume, words(s.boundaryVolume));
     boundary_.uploadWords(field_boundary::viscosity, words(s.boundaryViscosity));
+    boundary_.uploadWords(field_boundary::friction, words(s.boundaryFriction));
 }
 
 std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSetup& s) {
@@ -89,7 +92,7 @@ std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
         for (const FieldSpec& f : m->fields()) wordsPerParticle += std::size_t(f.components);
     // + 3 words of permute scratch, 2 of sort keys, 2 of time-step norms.
     const std::size_t particleBytes = s.position.size() * (wordsPerParticle + 7) * 4;
-    const std::size_t boundaryBytes = s.boundaryPosition.size() * (7 + 3 + 2) * 4;
+    const std::size_t boundaryBytes = s.boundaryPosition.size() * (8 + 3 + 2) * 4;
     const double cell = s.supportRadius;
     const double cells = std::ceil((s.domainUpper.x - s.domainLower.x) / cell) *
                          std::ceil((s.domainUpper.y - s.domainLower.y) / cell) *
@@ -110,6 +113,7 @@ StepContext Simulation::context(float dt) {
         b.position = boundary_.get<Vec3>(field::position);
         b.volume = boundary_.get<float>(field_boundary::volume);
         b.viscosity = boundary_.get<float>(field_boundary::viscosity);
+        b.friction = boundary_.get<float>(field_boundary::friction);
         b.pressure = boundary_.get<float>(field_boundary::pressure);
         b.densityRatio = boundary_.get<float>(field_boundary::densityRatio);
     }

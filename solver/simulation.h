@@ -42,7 +42,7 @@ struct SimulationSetup {
 
     // Static boundary particles.
     std::vector<Vec3> boundaryPosition;
-    std::vector<float> boundaryVolume, boundaryViscosity;
+    std::vector<float> boundaryVolume, boundaryViscosity, boundaryFriction;
 };
 
 struct StepStats {

@@ -41,7 +41,7 @@ void WcsphModule::addForces(StepContext& ctx) {
     ParticleStore& p = ctx.particles;
     ForceArgs args{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                    p.get<float>(field::density), p.get<float>(field::pressure), p.get<uint32_t>(field::material),
-                   materials_.data(), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
+                   materials_.data(), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.dt,
                    p.get<Vec3>(field::acceleration)};
     parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration(i, args); });
 }
