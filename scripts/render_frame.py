@@ -3,6 +3,7 @@
 side (or from above), coloured by material or by a scalar field.
 
     scripts/render_frame.py out/jelly/jelly.0090.h5 jelly.png [--field pressure] [--view front|top]
+                            [--xlim -0.4 0.4] [--ylim 0 0.25]
 
 Needs Debian's python3-h5py and python3-matplotlib (run with /usr/bin/python3).
 """
@@ -28,6 +29,8 @@ def main():
     ap.add_argument("--field", default="material", help="material, or a dataset: density, pressure, speed ...")
     ap.add_argument("--view", default="front", choices=["front", "top"])
     ap.add_argument("--size", type=float, default=2.0, help="marker size")
+    ap.add_argument("--xlim", type=float, nargs=2, help="horizontal axis range (m)")
+    ap.add_argument("--ylim", type=float, nargs=2, help="vertical axis range (m)")
     args = ap.parse_args()
 
     with h5py.File(args.frame, "r") as f:
@@ -54,6 +57,10 @@ def main():
         sc = ax.scatter(x[order, a], x[order, b], s=args.size, c=values[order], cmap="viridis", linewidths=0)
         fig.colorbar(sc, ax=ax, label=label)
     ax.set_aspect("equal")
+    if args.xlim:
+        ax.set_xlim(*args.xlim)
+    if args.ylim:
+        ax.set_ylim(*args.ylim)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)" if args.view == "front" else "z (m)")
     ax.set_title(title, fontsize=9)
