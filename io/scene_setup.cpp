@@ -205,6 +205,13 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         s.maxSignalSpeed = std::max(s.maxSignalSpeed, std::sqrt(f.soundSpeed * f.soundSpeed +
                                                                 4.0f / 3.0f * solid.shearModulus / f.restDensity));
         f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / float(f.eosExponent);
+        // Granular matter: the density where the pressure floor binds, rho0 (floor / B + 1)^(1 /
+        // gamma). (Liquids keep their dilation: delta-SPH diffuses it away, and a floor there
+        // speeds the dam-break front by 2 %.)
+        f.densityFloor = m.kind == "granular" && f.pressureFloor > -1e37f
+                             ? f.restDensity * std::pow(std::max(0.0f, f.pressureFloor / f.taitStiffness + 1.0f),
+                                                        1.0f / float(f.eosExponent))
+                             : 0.0f;
         f.artificialViscosity = float(m.artificialViscosity);
         f.kinematicViscosity = float(m.viscosity);
         f.densityDiffusion = m.kind == "fluid" ? float(sim.deltaSph) : 0.0f;

@@ -22,6 +22,7 @@ struct FluidMaterial {
                                 // solids, whose density must follow their compression
     float pressureFloor;        // p >= floor: 0 for liquids (a free surface must not pull), the cone
                                 // apex for granular tension cracking, -FLT_MAX for elastic solids
+    float densityFloor;         // granular: the density at the pressure floor (0: none)
 };
 
 /// Static boundary particles: sampled walls, floors and boxes.
@@ -111,11 +112,16 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
 /// velocity, exactly as the position does, which keeps the pair (rho, u) symplectic. (Averaging
 /// the rates of two steps instead lags the velocity by half a step and makes the acoustic modes
 /// grow by 1 + dt^2 / 4 per step.) Then the Tait pressure of the new density.
+/// Granular matter stops at the density of its pressure floor too: spreading sand would
+/// otherwise bank a dilation no pressure reflects, and a grain that lands on a wall from such a
+/// state meets no pressure until it is deep inside the wall.
 MM_INLINE void updateDensityPressure(int i, float* density, const float* rate, float* pressure,
                                      const uint32_t* material, const FluidMaterial* materials, float dt) {
-    const float rho = density[i] + dt * rate[i];
+    const FluidMaterial m = materials[material[i]];
+    float rho = density[i] + dt * rate[i];
+    if (rho < m.densityFloor) rho = m.densityFloor;
     density[i] = rho;
-    pressure[i] = taitPressure(materials[material[i]], rho);
+    pressure[i] = taitPressure(m, rho);
 }
 
 struct ForceArgs {
