@@ -51,7 +51,6 @@ public:
     /// The raw value of a nested object or array, marked as read; its reader is the caller's.
     const nlohmann::json& child(const std::string& key, nlohmann::json::value_t type);
     std::string childPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-    nlohmann::json& resolved() { return resolved_; }
     /// Marks an optional key that is absent as valid, for finish()'s nearest-key hint.
     void known(const std::string& key) { read_.push_back(key); }
 

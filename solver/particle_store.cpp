@@ -37,18 +37,6 @@ const FieldSpec& ParticleStore::spec(const std::string& name) const {
     return it->second.spec;
 }
 
-std::vector<FieldSpec> ParticleStore::specs() const {
-    std::vector<FieldSpec> out;
-    for (const auto& kv : fields_) out.push_back(kv.second.spec);
-    return out;
-}
-
-std::size_t ParticleStore::bytesPerParticle() const {
-    std::size_t words = 0;
-    for (const auto& kv : fields_) words += std::size_t(kv.second.spec.components);
-    return words * 4;
-}
-
 void ParticleStore::checkWidth(const std::string& name, std::size_t bytes) const {
     const FieldSpec& s = spec(name);
     if (bytes != std::size_t(s.components) * 4)

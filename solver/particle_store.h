@@ -51,9 +51,6 @@ public:
     void addField(const FieldSpec& spec);
     bool has(const std::string& name) const { return fields_.count(name) != 0; }
     const FieldSpec& spec(const std::string& name) const;
-    std::vector<FieldSpec> specs() const;
-    /// Bytes per particle of the declared fields, for memory estimates.
-    std::size_t bytesPerParticle() const;
 
     /// Sets the particle count, growing capacity (1.5x) if needed; existing values are kept.
     void resize(int count);

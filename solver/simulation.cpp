@@ -100,12 +100,6 @@ std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
     return particleBytes + boundaryBytes + std::size_t(2.0 * cells * 8.0);
 }
 
-std::vector<std::string> Simulation::moduleNames() const {
-    std::vector<std::string> names;
-    for (const auto& m : modules_) names.push_back(m->name());
-    return names;
-}
-
 StepContext Simulation::context(float dt) {
     BoundaryView b{};
     b.count = boundary_.size();

@@ -68,8 +68,6 @@ public:
     const ParticleStore& particles() const { return particles_; }
     const ParticleStore& boundaryParticles() const { return boundary_; }
     Backend backend() const { return backend_; }
-    std::vector<std::string> moduleNames() const;
-    float maxSignalSpeed() const { return maxSignalSpeed_; }
 
     /// The modules a setup turns on, in step order.
     static std::vector<std::unique_ptr<Module>> makeModules(const SimulationSetup& setup);
