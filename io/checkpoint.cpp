@@ -49,12 +49,13 @@ std::string checksumOf(const Checkpoint& c) {
 
 void writeGroup(hid_t file, const char* group, const std::map<std::string, std::vector<uint32_t>>& fields,
                 const std::string& path) {
-    H5Id g(H5Gcreate2(file, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    const H5Id gcpl = untimedCreateProps(H5P_GROUP_CREATE), dcpl = untimedCreateProps(H5P_DATASET_CREATE);
+    H5Id g(H5Gcreate2(file, group, H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose);
     check(g.valid(), path, std::string("create group ") + group);
     for (const auto& [name, words] : fields) {
         const hsize_t n = words.size();
         H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-        H5Id ds(H5Dcreate2(g, name.c_str(), H5T_STD_U32LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+        H5Id ds(H5Dcreate2(g, name.c_str(), H5T_STD_U32LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose);
         check(ds.valid(), path, "create dataset " + name);
         if (n > 0)
             check(H5Dwrite(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, words.data()) >= 0, path,

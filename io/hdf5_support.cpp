@@ -27,7 +27,8 @@ void writeHdf5Atomically(const std::string& path, const std::string& what, const
     try {
         H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
         H5Pset_fapl_core(fapl, 1 << 20, /*backing_store=*/0);
-        H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl), H5Fclose);
+        const H5Id fcpl = untimedCreateProps(H5P_FILE_CREATE);  // the root group's times
+        H5Id file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl), H5Fclose);
         check(file.valid(), path, "create the file");
         fill(file);
         check(H5Fflush(file, H5F_SCOPE_GLOBAL) >= 0, path, "flush the file");

@@ -16,6 +16,7 @@ class H5Id {
 public:
     H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
     H5Id(const H5Id&) = delete;
+    H5Id(H5Id&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
     H5Id& operator=(const H5Id&) = delete;
     ~H5Id() {
         if (id_ >= 0) close_(id_);
@@ -67,6 +68,15 @@ inline std::string readStringAttribute(hid_t target, const char* name) {
 /// full disk fails its close and crashes at exit closing it again. HDF5's own error printing is
 /// off meanwhile; failures come back as IoError naming `path`.
 void writeHdf5Atomically(const std::string& path, const std::string& what, const std::function<void(hid_t)>& fill);
+
+/// Creation properties for a dataset or group (H5P_DATASET_CREATE, H5P_GROUP_CREATE) without
+/// HDF5's default modification times, so that the same data gives the same bytes: a resumed
+/// run's frames compare byte for byte with an uninterrupted run's, and farm caches deduplicate.
+inline H5Id untimedCreateProps(hid_t propertyClass) {
+    H5Id props(H5Pcreate(propertyClass), H5Pclose);
+    H5Pset_obj_track_times(props, 0);
+    return props;
+}
 
 /// The names of the links directly under a file or group, in name order.
 std::vector<std::string> linkNames(hid_t group);

@@ -42,7 +42,7 @@ void fillFrame(hid_t file, const std::string& finalPath, const ParticleFrame& f)
         H5Id space(H5Screate_simple(c == 1 ? 1 : 2, dims, nullptr), H5Sclose);
         const hid_t fileType = field.spec.type == FieldType::Float32 ? H5T_IEEE_F32LE : H5T_STD_U32LE;
         const hid_t memType = field.spec.type == FieldType::Float32 ? H5T_NATIVE_FLOAT : H5T_NATIVE_UINT32;
-        H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+        const H5Id dcpl = untimedCreateProps(H5P_DATASET_CREATE);
         if (f.count > 0) {
             // Chunked and deflated with HDF5's built-in filters only, so any h5dump reads it.
             const hsize_t chunk[2] = {hsize_t(std::min(f.count, 65536)), hsize_t(c)};

@@ -14,6 +14,14 @@
 
 namespace mmsim {
 
+namespace {
+std::string formatNumber(double v) {
+    std::ostringstream os;
+    os << v;
+    return os.str();
+}
+}  // namespace
+
 namespace field_boundary {
 inline const char* const volume = "volume";
 inline const char* const viscosity = "viscosity";
@@ -26,10 +34,15 @@ Simulation::Simulation(const SimulationSetup& s)
     : backend_(s.backend), kernel_(makeKernelParams(s.supportRadius)), gravity_(s.gravity), limits_(s.timeStep),
       particles_(s.backend), boundary_(s.backend),
       grid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius),
-      boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), speed_(s.backend, 0),
-      accel_(s.backend, 0) {
+      boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), restDensity_(s.backend, 0),
+      speed_(s.backend, 0), accel_(s.backend, 0), densityError_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
-    for (const FluidMaterial& m : s.materials) maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
+    std::vector<float> restDensity;
+    for (const FluidMaterial& m : s.materials) {
+        maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
+        restDensity.push_back(m.restDensity);
+    }
+    restDensity_.upload(restDensity);
     modules_ = makeModules(s);
 
     for (const FieldSpec& f : coreFieldSpecs()) particles_.addField(f);
@@ -132,46 +145,53 @@ float Simulation::chooseTimeStep() {
     if (speed_.size() < std::size_t(n)) {
         speed_.resize(std::size_t(particles_.capacity()));
         accel_.resize(std::size_t(particles_.capacity()));
+        densityError_.resize(std::size_t(particles_.capacity()));
     }
     const Vec3* v = particles_.get<Vec3>(field::velocity);
     const Vec3* a = particles_.get<Vec3>(field::acceleration);
+    const float* rho = particles_.get<float>(field::density);
+    const uint32_t* material = particles_.get<uint32_t>(field::material);
+    const float* rho0 = restDensity_.data();
     float* speed = speed_.data();
     float* accel = accel_.data();
+    float* densityError = densityError_.data();
     parallelFor(backend_, "timestep_norms", n, MM_DEVICE_LAMBDA(int i) {
         // Non-finite values become +inf so that the max reduction cannot drop them.
-        const float s = length(v[i]), g = length(a[i]);
+        const float s = length(v[i]), g = length(a[i]), e = fabsf(rho[i] / rho0[material[i]] - 1.0f);
         speed[i] = isFinite(s) ? s : INFINITY;
         accel[i] = isFinite(g) ? g : INFINITY;
+        densityError[i] = isFinite(e) ? e : INFINITY;
     });
     const float vmax = std::max(0.0f, reduceMax(backend_, speed, n));
     const float amax = std::max(0.0f, reduceMax(backend_, accel, n));
-    if (!std::isfinite(vmax) || !std::isfinite(amax)) {
-        std::ostringstream msg;
-        msg << "numerical failure at t = " << time_ << " s: non-finite "
-            << (std::isfinite(vmax) ? describeWorst("acceleration", accel_) : describeWorst("velocity", speed_));
-        throw Error(ExitCode::SolverFailure, msg.str());
-    }
+    const float emax = std::max(0.0f, reduceMax(backend_, densityError, n));
+    auto fail = [&](const std::string& what) {
+        throw Error(ExitCode::SolverFailure, "numerical failure at t = " + formatNumber(time_) + " s: " + what);
+    };
+    if (!std::isfinite(vmax) || !std::isfinite(amax) || !std::isfinite(emax))
+        fail("non-finite " + (!std::isfinite(vmax)   ? describeWorst("velocity", speed_)
+                              : !std::isfinite(amax) ? describeWorst("acceleration", accel_)
+                                                     : describeWorst("density error", densityError_)));
     // Weak compressibility holds while |u| << c; a particle at ten times the fastest wave speed
     // of the scene has left the method's range: an explosion, not a flow.
-    if (vmax > 10.0f * maxSignalSpeed_ && maxSignalSpeed_ > 0.0f) {
-        std::ostringstream msg;
-        msg << "numerical failure at t = " << time_ << " s: the velocity exploded (above 10 x the fastest wave speed, "
-            << maxSignalSpeed_ << " m/s): " << describeWorst("speed", speed_);
-        throw Error(ExitCode::SolverFailure, msg.str());
-    }
+    if (vmax > 10.0f * maxSignalSpeed_ && maxSignalSpeed_ > 0.0f)
+        fail("the velocity exploded (above 10 x the fastest wave speed, " + formatNumber(maxSignalSpeed_) +
+             " m/s): " + describeWorst("speed", speed_));
+    // The sound speeds are chosen for density errors near 1 % (model.md section 1); a particle
+    // compressed or expanded by half its rest density has left the method's range as well.
+    if (emax > kMaxDensityError)
+        fail("the density exploded (|rho / rho0 - 1| above " + formatNumber(kMaxDensityError) +
+             "): " + describeWorst("|rho / rho0 - 1|", densityError_));
     const float h = 0.5f * kernel_.H;
     float dt = limits_.dtMax;
     dt = std::min(dt, limits_.cfl * h / (maxSignalSpeed_ + vmax));
     if (amax > 0.0f) dt = std::min(dt, limits_.forceFactor * std::sqrt(h / amax));
     const StepContext ctx = context(0.0f);
     for (const auto& m : modules_) dt = std::min(dt, m->maxTimeStep(ctx));
-    if (dt < limits_.dtMin) {
-        std::ostringstream msg;
-        msg << "numerical failure at t = " << time_ << " s: the time step collapsed to " << dt
-            << " s (floor simulation.dt_min = " << limits_.dtMin << " s); largest speed " << vmax
-            << " m/s, largest acceleration " << amax << " m/s^2, " << describeWorst("acceleration", accel_);
-        throw Error(ExitCode::SolverFailure, msg.str());
-    }
+    if (dt < limits_.dtMin)
+        fail("the time step collapsed to " + formatNumber(dt) + " s (floor simulation.dt_min = " +
+             formatNumber(limits_.dtMin) + " s); largest speed " + formatNumber(vmax) + " m/s, largest acceleration " +
+             formatNumber(amax) + " m/s^2, " + describeWorst("acceleration", accel_));
     return dt;
 }
 

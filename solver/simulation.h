@@ -63,6 +63,9 @@ struct SimulationState {
 
 class Simulation {
 public:
+    /// The largest |rho / rho0 - 1| a particle may reach before the run stops as exploded.
+    static constexpr float kMaxDensityError = 0.5f;
+
     explicit Simulation(const SimulationSetup& setup);
 
     /// Densities and accelerations of the initial state (the first half kick needs a).
@@ -106,7 +109,8 @@ private:
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<std::unique_ptr<Module>> modules_;
-    DeviceArray<float> speed_, accel_;  // time-step reduction inputs
+    DeviceArray<float> restDensity_;                   // per material, kg/m^3
+    DeviceArray<float> speed_, accel_, densityError_;  // per-step reduction inputs
     double time_ = 0.0;
     StepStats stats_;
 };

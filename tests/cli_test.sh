@@ -115,12 +115,10 @@ expect_stderr "small.0000.h5: cannot write" "the failed particle file is named"
 ls -A "$work/full_h5" | grep -q -E 'h5|vdb|tmp' && { echo "FAIL: a failed particle write left: $(ls -A "$work/full_h5")"; failures=$((failures + 1)); }
 
 # Checkpoints and resume. A run is stopped three ways and resumed; its last frame must be
-# bitwise the uninterrupted run's (h5diff compares every value exactly).
+# byte for byte the uninterrupted run's: frames hold no time stamps (HDF5's object times are
+# off), so equal data gives equal files.
 S=(--backend cpu --set simulation.frames=20 --set simulation.particle_spacing=0.01 --set output.checkpoint_every=5 --set 'output.grids=[]')
 "$mmsim" run "$work/small.json" -o "$work/whole" "${S[@]}" 2>/dev/null
-# h5diff compares every value; where hdf5-tools are missing (a bare GPU node) the files are
-# compared byte for byte, which is stricter: a frame holds no time stamp.
-same_file() { if command -v h5diff >/dev/null; then h5diff -q "$1" "$2"; else cmp -s "$1" "$2"; fi; }
 readable() {  # a frame through mmsim info, anything else through h5dump when it is there
   case $1 in
     */checkpoints/*) ! command -v h5dump >/dev/null || h5dump -H "$1" >/dev/null 2>&1 ;;
@@ -128,7 +126,7 @@ readable() {  # a frame through mmsim info, anything else through h5dump when it
   esac
 }
 same_as_whole() {  # same_as_whole DIR WHAT
-  if ! same_file "$work/whole/small.0020.h5" "$1/small.0020.h5"; then
+  if ! cmp -s "$work/whole/small.0020.h5" "$1/small.0020.h5"; then
     echo "FAIL: $2: frame 20 differs from the uninterrupted run"; failures=$((failures + 1))
   else
     echo "ok: $2: frame 20 bitwise equal to the uninterrupted run"

@@ -158,3 +158,34 @@ TEST_CASE("the grid sampler gives the same fields on both backends", "[gpu][vdb]
     CHECK(largest > 900.0);
     CHECK(worst < 1e-5 * largest);
 }
+
+TEST_CASE("the CUDA backend is deterministic, and a restored state continues bit for bit", "[gpu]") {
+    // No atomics in the step: CUB's radix sort is stable and a max-reduction's result does not
+    // depend on its order, so two GPU runs of one scene must agree in every bit, and a run
+    // restored from a saved state (what --resume does) must continue as if never stopped.
+    REQUIRE(cudaAvailable());
+    const Scene scene = test::loadConfig("jelly.json", {"simulation.particle_spacing=0.008"});
+    const SimulationSetup setup = buildSetup(scene, Backend::Cuda);
+    auto advance = [](Simulation& sim, int steps) {
+        for (int s = 0; s < steps; ++s) sim.step(sim.chooseTimeStep());
+    };
+    Simulation whole(setup), first(setup);
+    whole.initialize();
+    first.initialize();
+    advance(whole, 1500);  // through the impact, where contact and yield switch
+    advance(first, 700);
+    const SimulationState saved = first.saveState();
+    Simulation resumed(setup);
+    resumed.initialize();
+    resumed.restoreState(saved);
+    advance(resumed, 800);
+    advance(first, 800);
+    const SimulationState a = whole.saveState(), b = first.saveState(), c = resumed.saveState();
+    CHECK(a.time == b.time);
+    CHECK(a.time == c.time);
+    for (const auto& [name, words] : a.particles) {
+        INFO("field " << name);
+        CHECK(words == b.particles.at(name));
+        CHECK(words == c.particles.at(name));
+    }
+}

@@ -104,3 +104,23 @@ TEST_CASE("an exploding velocity stops the run and names the particle", "[unit][
         CHECK(what.find("particle id " + std::to_string(ids[11]) + " ") != std::string::npos);
     }
 }
+
+TEST_CASE("an exploding density stops the run and names the particle", "[unit][solver]") {
+    Simulation sim(buildSetup(collidingBlocks(), Backend::Cpu));
+    sim.initialize();
+    std::vector<float> rho = sim.particles().downloadFloats(field::density);
+    const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
+    CHECK_NOTHROW(sim.chooseTimeStep());  // the scene as built is well inside the bound
+    rho[7] *= 1.0f + 1.01f * Simulation::kMaxDensityError;
+    sim.particles().uploadFloats(field::density, rho);
+    try {
+        sim.chooseTimeStep();
+        FAIL("no failure reported");
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        INFO(what);
+        CHECK(e.code() == ExitCode::SolverFailure);
+        CHECK(what.find("density exploded") != std::string::npos);
+        CHECK(what.find("particle id " + std::to_string(ids[7]) + " ") != std::string::npos);
+    }
+}
