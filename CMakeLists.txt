@@ -64,6 +64,7 @@ set(HOST_SOURCES
   io/particle_frame_hdf5.cpp
   io/run_scene.cpp
   io/vdb_cache.cpp
+  io/mesh_source.cpp
   io/frame_writer.cpp
   io/xdmf.cpp
   io/atomic_file.cpp

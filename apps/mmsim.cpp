@@ -269,7 +269,8 @@ int main(int argc, char** argv) {
         // Scene errors found after parsing (sampling) name the file too, as parse errors do.
         const std::string& scene = *run ? runOpts.scenePath : *check ? checkOpts.scenePath : benchOpts.scenePath;
         const std::string what = e.what();
-        if (e.code() == ExitCode::InvalidScene && !scene.empty() && what.rfind(scene, 0) != 0)
+        const bool sceneInput = e.code() == ExitCode::InvalidScene || e.code() == ExitCode::MissingInput;
+        if (sceneInput && !scene.empty() && what.rfind(scene, 0) != 0)
             spdlog::error("{}: {}", scene, what);
         else
             spdlog::error("{}", what);

@@ -1,6 +1,7 @@
 #include "io/scene.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -17,8 +18,12 @@ const std::vector<std::string> kSides = {"-x", "+x", "-y", "+y", "-z", "+z"};
 
 ShapeConfig readShape(ObjectReader& r) {
     ShapeConfig s;
-    s.type = r.choice("shape", {"box", "sphere", "cylinder"});
-    if (s.type == "cylinder") {
+    s.type = r.choice("shape", {"box", "sphere", "cylinder", "mesh"});
+    if (s.type == "mesh") {
+        s.file = r.string("file");
+        s.scale = r.number("scale", 1.0, Range::positive());
+        s.translate = r.vec3("translate", Vec3d{0.0, 0.0, 0.0});
+    } else if (s.type == "cylinder") {
         s.center = r.vec3("center");
         s.radius = r.number("radius", Range::positive());
         s.height = r.number("height", Range::positive());
@@ -180,6 +185,9 @@ Scene parseScene(const json& document) {
             BoundaryConfig b;
             b.shape = readShape(r);
             b.mode = r.choice("mode", "container", {"container", "solid"});
+            if (b.mode == "container" && b.shape.type != "box")
+                sceneError(path + ".mode", "= \"container\" needs shape \"box\" (this one is \"" + b.shape.type +
+                                               "\"); a sphere, cylinder or mesh is an obstacle: mode \"solid\"");
             b.openSides = b.mode == "container" ? r.stringList("open", kSides) : std::vector<std::string>{};
             b.layers = r.integer("layers", 3, Range::closed(1, 10));
             b.viscosity = r.number("viscosity", 0.0, Range::closed(0.0, 10.0));
@@ -270,11 +278,21 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
     }
     if (wedge >= 0) applyWedge(document, wedge);
     for (const std::string& o : overrides) applyOverride(document, o);
+    Scene scene;
     try {
-        return parseScene(document);
+        scene = parseScene(document);
     } catch (const Error& e) {
         throw Error(e.code(), path + ": " + e.what());
     }
+    // Mesh files named relative to the scene file, so that a scene and its meshes move together.
+    const std::filesystem::path sceneDir = std::filesystem::path(path).parent_path();
+    auto resolve = [&](ShapeConfig& shape) {
+        if (shape.type == "mesh" && std::filesystem::path(shape.file).is_relative())
+            shape.file = (sceneDir / shape.file).lexically_normal().string();
+    };
+    for (SourceConfig& s : scene.sources) resolve(s.shape);
+    for (BoundaryConfig& b : scene.boundaries) resolve(b.shape);
+    return scene;
 }
 
 }  // namespace mmsim

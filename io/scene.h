@@ -12,11 +12,14 @@ namespace mmsim {
 using Vec3d = std::array<double, 3>;
 
 struct ShapeConfig {
-    std::string type;        // "box" | "sphere" | "cylinder"
+    std::string type;        // "box" | "sphere" | "cylinder" | "mesh"
     Vec3d min{}, max{};      // box
     Vec3d center{};          // sphere; cylinder: centre of its base
     double radius = 0.0;     // sphere, cylinder
     double height = 0.0;     // cylinder, along +y
+    std::string file;        // mesh: OBJ file (relative paths are resolved against the scene file)
+    double scale = 1.0;      // mesh: placed at scale * x_file + translate
+    Vec3d translate{};       // mesh; also the point it rotates and spins about
 };
 
 struct MaterialConfig {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "io/json_reader.h"
+#include "io/mesh_source.h"
 #include "kernels/sph_kernel.h"
 #include "solver/errors.h"
 
@@ -53,10 +54,12 @@ Vec3d shapeCentre(const ShapeConfig& shape) {
     if (shape.type == "box")
         return {0.5 * (shape.min[0] + shape.max[0]), 0.5 * (shape.min[1] + shape.max[1]), 0.5 * (shape.min[2] + shape.max[2])};
     if (shape.type == "cylinder") return {shape.center[0], shape.center[1] + 0.5 * shape.height, shape.center[2]};
+    if (shape.type == "mesh") return shape.translate;
     return shape.center;
 }
 
 std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
+    if (shape.type == "mesh") return sampleMesh(shape, dx);
     Vec3d lo = shape.min, hi = shape.max;
     if (shape.type != "box")
         for (int k = 0; k < 3; ++k) {
@@ -107,6 +110,18 @@ std::vector<Vec3> sampleBoundary(const BoundaryConfig& b, double dx) {
     return points;
 }
 
+namespace {
+/// sampleShape, with a mesh file's errors keyed by the scene path of its "file".
+std::vector<Vec3> sampleShapeOf(const std::string& key, const ShapeConfig& shape, double dx) {
+    try {
+        return sampleShape(shape, dx);
+    } catch (const Error& e) {
+        if (shape.type != "mesh") throw;
+        throw Error(e.code(), key + ".file: " + e.what());
+    }
+}
+}  // namespace
+
 SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     const SimulationConfig& sim = scene.simulation;
     SimulationSetup s;
@@ -124,9 +139,10 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
 
     std::vector<int> sourceOf;  // source index of each particle, for the initial pressure
     for (const SourceConfig& src : scene.sources) {
-        std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing);
+        const std::string key = "sources[" + std::to_string(&src - scene.sources.data()) + "]";
+        std::vector<Vec3> pts = sampleShapeOf(key, src.shape, sim.particleSpacing);
         if (pts.empty())
-            sceneError("sources[" + std::to_string(&src - scene.sources.data()) + "]",
+            sceneError(key,
                        "holds no particle at simulation.particle_spacing = " + std::to_string(sim.particleSpacing) +
                            " m: the shape is smaller than one spacing");
         sourceOf.insert(sourceOf.end(), pts.size(), int(&src - scene.sources.data()));
@@ -152,7 +168,10 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     if (std::any_of(scene.sources.begin(), scene.sources.end(), [](const SourceConfig& c) { return c.fixed; }))
         for (int source : sourceOf) s.fixed.push_back(scene.sources[std::size_t(source)].fixed ? 1u : 0u);
     for (const BoundaryConfig& b : scene.boundaries) {
-        const std::vector<Vec3> pts = sampleBoundary(b, sim.particleSpacing);
+        const std::vector<Vec3> pts =
+            b.mode == "solid" ? sampleShapeOf("boundaries[" + std::to_string(&b - scene.boundaries.data()) + "]", b.shape,
+                                              sim.particleSpacing)
+                              : sampleBoundary(b, sim.particleSpacing);
         s.boundaryPosition.insert(s.boundaryPosition.end(), pts.begin(), pts.end());
         s.boundaryVolume.insert(s.boundaryVolume.end(), pts.size(), latticeVolume);
         s.boundaryViscosity.insert(s.boundaryViscosity.end(), pts.size(), float(b.viscosity));

@@ -7,6 +7,7 @@ packages=(
   cmake g++ make pkg-config
   libopenvdb-dev libboost-iostreams-dev libblosc-dev libtbb-dev libhdf5-dev hdf5-tools
   libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2
+  glmark2-data  # the Stanford bunny (models/bunny.obj), for mesh sources
 )
 [ "${1:-}" = "--tools" ] && packages+=(python3-h5py python3-openvdb python3-matplotlib paraview xvfb)
 missing=()

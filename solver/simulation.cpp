@@ -35,7 +35,7 @@ Simulation::Simulation(const SimulationSetup& s)
       particles_(s.backend), boundary_(s.backend),
       grid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius),
       boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), restDensity_(s.backend, 0),
-      speed_(s.backend, 0), accel_(s.backend, 0), densityError_(s.backend, 0) {
+      speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
     std::vector<float> restDensity;
     for (const FluidMaterial& m : s.materials) {
@@ -145,7 +145,7 @@ float Simulation::chooseTimeStep() {
     if (speed_.size() < std::size_t(n)) {
         speed_.resize(std::size_t(particles_.capacity()));
         accel_.resize(std::size_t(particles_.capacity()));
-        densityError_.resize(std::size_t(particles_.capacity()));
+        compression_.resize(std::size_t(particles_.capacity()));
     }
     const Vec3* v = particles_.get<Vec3>(field::velocity);
     const Vec3* a = particles_.get<Vec3>(field::acceleration);
@@ -154,34 +154,35 @@ float Simulation::chooseTimeStep() {
     const float* rho0 = restDensity_.data();
     float* speed = speed_.data();
     float* accel = accel_.data();
-    float* densityError = densityError_.data();
+    float* compression = compression_.data();
     parallelFor(backend_, "timestep_norms", n, MM_DEVICE_LAMBDA(int i) {
         // Non-finite values become +inf so that the max reduction cannot drop them.
-        const float s = length(v[i]), g = length(a[i]), e = fabsf(rho[i] / rho0[material[i]] - 1.0f);
+        const float s = length(v[i]), g = length(a[i]), e = rho[i] / rho0[material[i]] - 1.0f;
         speed[i] = isFinite(s) ? s : INFINITY;
         accel[i] = isFinite(g) ? g : INFINITY;
-        densityError[i] = isFinite(e) ? e : INFINITY;
+        compression[i] = isFinite(e) ? e : INFINITY;
     });
     const float vmax = std::max(0.0f, reduceMax(backend_, speed, n));
     const float amax = std::max(0.0f, reduceMax(backend_, accel, n));
-    const float emax = std::max(0.0f, reduceMax(backend_, densityError, n));
+    const float emax = reduceMax(backend_, compression, n);
     auto fail = [&](const std::string& what) {
         throw Error(ExitCode::SolverFailure, "numerical failure at t = " + formatNumber(time_) + " s: " + what);
     };
-    if (!std::isfinite(vmax) || !std::isfinite(amax) || !std::isfinite(emax))
+    if (!std::isfinite(vmax) || !std::isfinite(amax) || !(emax < INFINITY))
         fail("non-finite " + (!std::isfinite(vmax)   ? describeWorst("velocity", speed_)
                               : !std::isfinite(amax) ? describeWorst("acceleration", accel_)
-                                                     : describeWorst("density error", densityError_)));
+                                                     : describeWorst("density", compression_)));
     // Weak compressibility holds while |u| << c; a particle at ten times the fastest wave speed
     // of the scene has left the method's range: an explosion, not a flow.
     if (vmax > 10.0f * maxSignalSpeed_ && maxSignalSpeed_ > 0.0f)
         fail("the velocity exploded (above 10 x the fastest wave speed, " + formatNumber(maxSignalSpeed_) +
              " m/s): " + describeWorst("speed", speed_));
-    // The sound speeds are chosen for density errors near 1 % (model.md section 1); a particle
-    // compressed or expanded by half its rest density has left the method's range as well.
-    if (emax > kMaxDensityError)
-        fail("the density exploded (|rho / rho0 - 1| above " + formatNumber(kMaxDensityError) +
-             "): " + describeWorst("|rho / rho0 - 1|", densityError_));
+    // The sound speeds are chosen for compressions near 1 % (model.md section 1); a particle
+    // compressed by half its rest density more (Tait pressure 16 B) has left the method's range
+    // as well. Expansion is not checked: spray leaving a free surface thins out by continuity.
+    if (emax > kMaxCompression)
+        fail("the density exploded (rho / rho0 - 1 above " + formatNumber(kMaxCompression) +
+             "): " + describeWorst("rho / rho0 - 1", compression_));
     const float h = 0.5f * kernel_.H;
     float dt = limits_.dtMax;
     dt = std::min(dt, limits_.cfl * h / (maxSignalSpeed_ + vmax));

@@ -63,8 +63,8 @@ struct SimulationState {
 
 class Simulation {
 public:
-    /// The largest |rho / rho0 - 1| a particle may reach before the run stops as exploded.
-    static constexpr float kMaxDensityError = 0.5f;
+    /// The largest compression rho / rho0 - 1 a particle may reach before the run stops as exploded.
+    static constexpr float kMaxCompression = 0.5f;
 
     explicit Simulation(const SimulationSetup& setup);
 
@@ -110,7 +110,7 @@ private:
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<std::unique_ptr<Module>> modules_;
     DeviceArray<float> restDensity_;                   // per material, kg/m^3
-    DeviceArray<float> speed_, accel_, densityError_;  // per-step reduction inputs
+    DeviceArray<float> speed_, accel_, compression_;  // per-step reduction inputs
     double time_ = 0.0;
     StepStats stats_;
 };

@@ -14,6 +14,7 @@ add_executable(mmsim_tests
   column_collapse_test.cpp
   vdb_cache_test.cpp
   frame_writer_test.cpp
+  mesh_source_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)

@@ -118,7 +118,7 @@ ls -A "$work/full_h5" | grep -q -E 'h5|vdb|tmp' && { echo "FAIL: a failed partic
 # byte for byte the uninterrupted run's: frames hold no time stamps (HDF5's object times are
 # off), so equal data gives equal files.
 S=(--backend cpu --set simulation.frames=20 --set simulation.particle_spacing=0.01 --set output.checkpoint_every=5 --set 'output.grids=[]')
-"$mmsim" run "$work/small.json" -o "$work/whole" "${S[@]}" 2>/dev/null
+expect 0 "the uninterrupted run that resumed runs are compared with" -- "$mmsim" run "$work/small.json" -o "$work/whole" "${S[@]}"
 readable() {  # a frame through mmsim info, anything else through h5dump when it is there
   case $1 in
     */checkpoints/*) ! command -v h5dump >/dev/null || h5dump -H "$1" >/dev/null 2>&1 ;;

@@ -119,3 +119,11 @@ TEST_CASE("sampling: sources fill boxes on the lattice; containers wrap them", "
     CHECK(setup.mass[0] == Approx(1000.0 * 1e-6).epsilon(1e-6));  // rho0 dx^3
     CHECK(setup.density[0] == Approx(1000.0));
 }
+
+TEST_CASE("a container boundary must be a box", "[unit][scene]") {
+    json j = minimalScene();
+    j["boundaries"][0] = json::parse(R"({"shape": "sphere", "center": [0, 0, 0], "radius": 0.1})");
+    CHECK(errorOf(j).find("boundaries[0].mode: = \"container\" needs shape \"box\"") != std::string::npos);
+    j["boundaries"][0]["mode"] = "solid";
+    CHECK(parseScene(j).boundaries.at(0).mode == "solid");
+}

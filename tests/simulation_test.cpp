@@ -111,7 +111,7 @@ TEST_CASE("an exploding density stops the run and names the particle", "[unit][s
     std::vector<float> rho = sim.particles().downloadFloats(field::density);
     const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
     CHECK_NOTHROW(sim.chooseTimeStep());  // the scene as built is well inside the bound
-    rho[7] *= 1.0f + 1.01f * Simulation::kMaxDensityError;
+    rho[7] *= 1.0f + 1.01f * Simulation::kMaxCompression;
     sim.particles().uploadFloats(field::density, rho);
     try {
         sim.chooseTimeStep();
