@@ -13,6 +13,13 @@
 // centrifugal 0.1 kPa). Correcting the gradient everywhere (clamped eigenvalues of the moment
 // matrix) passes this test (corners 0.90 against 0.83 after six turns, mean sqrt J2 steady at
 // 0.13 kPa) but makes the cantilever 17 % too slow at 6 particles across and unstable at 9.
+// Making the stress divergence the variational partner of the corrected gradient (Bonet & Lok
+// 1999: a_i = sum_j m_j / (rho_i rho_j) (s_i L_i^T + s_j L_j^T) grad W_ij, with the same spiky
+// gradient and neighbours as the velocity gradient) does not mend the cantilever either: its
+// period is 16 % short with the present guard and 21 % long with the full correction (guarded by
+// the moment matrix's condition, or with its eigenvalues clamped at 0.25), against 4.1 % short
+// now. The likely remaining cause is the pressure, whose continuity density is uncorrected at
+// the surface; the fix is a corrected total-stress form for solids, density rate included.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
