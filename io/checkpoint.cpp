@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <regex>
 
 #include "io/hdf5_support.h"
+#include "io/particle_frame.h"
 #include "solver/errors.h"
 
 namespace mmsim {
@@ -89,9 +89,7 @@ std::string sceneHash(const std::string& resolvedSceneJson) {
 }
 
 std::string checkpointPath(const std::string& outputDir, const std::string& sceneName, int frame) {
-    char number[16];
-    std::snprintf(number, sizeof number, "%04d", frame);
-    return (fs::path(outputDir) / "checkpoints" / (sceneName + "." + number + ".ckpt.h5")).string();
+    return framePath((fs::path(outputDir) / "checkpoints").string(), sceneName, frame, ".ckpt.h5");
 }
 
 void writeCheckpoint(const std::string& path, const Checkpoint& c) {
@@ -157,11 +155,9 @@ std::vector<std::string> listCheckpoints(const std::string& outputDir, const std
     const fs::path dir = fs::path(outputDir) / "checkpoints";
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return {};
-    const std::regex pattern(R"((.+)\.(\d{4,})\.ckpt\.h5)");
     for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-        std::smatch m;
-        const std::string file = e.path().filename().string();
-        if (std::regex_match(file, m, pattern) && m[1].str() == sceneName) found.emplace_back(std::stoi(m[2]), e.path().string());
+        const int frame = frameNumberOf(e.path().filename().string(), sceneName, ".ckpt.h5");
+        if (frame >= 0) found.emplace_back(frame, e.path().string());
     }
     std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     std::vector<std::string> paths;

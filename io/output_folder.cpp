@@ -51,7 +51,7 @@ std::string existingSceneHash(const std::string& dir, const std::string& name) {
     }
     for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
         const std::string f = e.path().filename().string();
-        if (f.rfind(name + ".", 0) == 0 && e.path().extension() == ".h5" && f.find("boundary") == std::string::npos) {
+        if (frameNumberOf(f, name, ".h5") >= 0) {
             try {
                 return sceneHash(readParticleFrameHdf5(e.path().string(), false).sceneJson);
             } catch (const Error&) {

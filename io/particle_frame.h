@@ -37,4 +37,8 @@ ParticleFrame readParticleFrameHdf5(const std::string& path, bool withData = tru
 /// "<dir>/<name>.0042.h5"
 std::string framePath(const std::string& dir, const std::string& name, int frame, const std::string& extension);
 
+/// The frame number of a file name "<name>.<four or more digits><extension>" (what framePath
+/// makes, checkpoints included: extension ".ckpt.h5"), or -1 for any other name.
+int frameNumberOf(const std::string& fileName, const std::string& name, const std::string& extension);
+
 }  // namespace mmsim

@@ -21,6 +21,17 @@ std::string framePath(const std::string& dir, const std::string& name, int frame
     return (std::filesystem::path(dir) / (name + "." + number + extension)).string();
 }
 
+int frameNumberOf(const std::string& fileName, const std::string& name, const std::string& extension) {
+    const std::size_t first = name.size() + 1;
+    if (fileName.size() < first + 4 + extension.size() || fileName.compare(0, name.size(), name) != 0 ||
+        fileName[name.size()] != '.' ||
+        fileName.compare(fileName.size() - extension.size(), extension.size(), extension) != 0)
+        return -1;
+    const std::string digits = fileName.substr(first, fileName.size() - extension.size() - first);
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return -1;
+    return std::stoi(digits);
+}
+
 namespace {
 
 void fillFrame(hid_t file, const std::string& finalPath, const ParticleFrame& f) {

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <regex>
 
 #include "io/checkpoint.h"
 #include "io/frame_writer.h"
@@ -46,12 +45,9 @@ VdbOptions vdbOptions(const Scene& scene) {
 std::map<int, XdmfFrame> existingFrames(const std::string& dir, const std::string& name) {
     namespace fs = std::filesystem;
     std::map<int, XdmfFrame> frames;
-    // Scene names are letters, digits, '_', '.' and '-' (io/scene.cpp): only '.' needs escaping.
-    const std::regex pattern(std::regex_replace(name, std::regex(R"(\.)"), R"(\.)") + R"(\.(\d{4,})\.h5)");
     for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-        std::smatch m;
         const std::string file = e.path().filename().string();
-        if (!std::regex_match(file, m, pattern)) continue;
+        if (frameNumberOf(file, name, ".h5") < 0) continue;
         try {
             const ParticleFrame f = readParticleFrameHdf5(e.path().string(), /*withData=*/false);
             XdmfFrame x{file, f.frame, f.time, f.count, {}};

@@ -84,3 +84,16 @@ TEST_CASE("a failed frame write is an I/O error and leaves nothing behind", "[io
     }
     CHECK_FALSE(fs::exists(dir));
 }
+
+TEST_CASE("frame file names are told from other files of the folder", "[unit][io]") {
+    CHECK(frameNumberOf("dam.0042.h5", "dam", ".h5") == 42);
+    CHECK(frameNumberOf("dam.12345.h5", "dam", ".h5") == 12345);
+    CHECK(frameNumberOf("a.b.0007.ckpt.h5", "a.b", ".ckpt.h5") == 7);
+    CHECK(frameNumberOf("dam.boundary.h5", "dam", ".h5") == -1);
+    CHECK(frameNumberOf("dam.042.h5", "dam", ".h5") == -1);
+    CHECK(frameNumberOf("dam.0042.vdb", "dam", ".h5") == -1);
+    CHECK(frameNumberOf("dam2.0042.h5", "dam", ".h5") == -1);
+    CHECK(frameNumberOf("dam.0042.h5.tmp", "dam", ".h5") == -1);
+    CHECK(frameNumberOf("dam.0042.ckpt.h5", "dam", ".h5") == -1);
+    CHECK(frameNumberOf(framePath("/out", "dam", 3, ".h5").substr(5), "dam", ".h5") == 3);
+}
