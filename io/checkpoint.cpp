@@ -37,6 +37,7 @@ std::string checksumOf(const Checkpoint& c) {
     f.add(&s.stats.dtMin, sizeof s.stats.dtMin);
     f.add(&s.stats.dtMax, sizeof s.stats.dtMax);
     f.add(&s.stats.dtSum, sizeof s.stats.dtSum);
+    f.add(&s.stats.maxCompression, sizeof s.stats.maxCompression);
     f.add(&s.particleCount, sizeof s.particleCount);
     f.add(&s.boundaryCount, sizeof s.boundaryCount);
     for (const auto* fields : {&s.particles, &s.boundary})
@@ -103,6 +104,7 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
         writeScalarAttribute(file, "dt_min", H5T_NATIVE_DOUBLE, s.stats.dtMin, path);
         writeScalarAttribute(file, "dt_max", H5T_NATIVE_DOUBLE, s.stats.dtMax, path);
         writeScalarAttribute(file, "dt_sum", H5T_NATIVE_DOUBLE, s.stats.dtSum, path);
+        writeScalarAttribute(file, "max_compression", H5T_NATIVE_DOUBLE, s.stats.maxCompression, path);
         writeScalarAttribute(file, "particle_count", H5T_NATIVE_INT, s.particleCount, path);
         writeScalarAttribute(file, "boundary_count", H5T_NATIVE_INT, s.boundaryCount, path);
         writeStringAttribute(file, "scene_hash", c.sceneHash, path);
@@ -136,6 +138,7 @@ Checkpoint readCheckpoint(const std::string& path) {
                           readScalarAttribute(file, "dt_min", H5T_NATIVE_DOUBLE, s.stats.dtMin) &&
                           readScalarAttribute(file, "dt_max", H5T_NATIVE_DOUBLE, s.stats.dtMax) &&
                           readScalarAttribute(file, "dt_sum", H5T_NATIVE_DOUBLE, s.stats.dtSum) &&
+                          readScalarAttribute(file, "max_compression", H5T_NATIVE_DOUBLE, s.stats.maxCompression) &&
                           readScalarAttribute(file, "particle_count", H5T_NATIVE_INT, s.particleCount) &&
                           readScalarAttribute(file, "boundary_count", H5T_NATIVE_INT, s.boundaryCount);
     if (!complete) throw Error(ExitCode::MissingInput, path + ": not a checkpoint (attributes missing)");

@@ -47,7 +47,7 @@ nlohmann::json runSummary(const Scene& scene, const RunOptions& options, const R
         {"wall_s", r.wallSeconds},
         {"ms_per_step", r.steps > 0 ? 1e3 * r.stepSeconds / double(r.steps) : 0.0},
         {"output_s", {{"copy_and_grids", r.captureSeconds}, {"writer", r.writeSeconds}, {"step_loop_waited", r.waitSeconds}}},
-        {"conservation", {{"mass_relative_change", r.massRelativeChange}}},
+        {"conservation", {{"mass_relative_change", r.massRelativeChange}, {"max_compression", s.maxCompression}}},
         {"files", files},
         {"exit_code", exitCode},
         {"message", message},

@@ -165,6 +165,7 @@ float Simulation::chooseTimeStep() {
     const float vmax = std::max(0.0f, reduceMax(backend_, speed, n));
     const float amax = std::max(0.0f, reduceMax(backend_, accel, n));
     const float emax = reduceMax(backend_, compression, n);
+    if (emax > stats_.maxCompression) stats_.maxCompression = emax;
     auto fail = [&](const std::string& what) {
         throw Error(ExitCode::SolverFailure, "numerical failure at t = " + formatNumber(time_) + " s: " + what);
     };

@@ -49,6 +49,7 @@ struct SimulationSetup {
 struct StepStats {
     long long steps = 0;
     double dtMin = 0.0, dtMax = 0.0, dtSum = 0.0;
+    double maxCompression = 0.0;  // the largest rho / rho0 - 1 any particle reached
 };
 
 /// Everything a run needs to continue exactly where it was: every field of both particle

@@ -180,6 +180,10 @@ expect_stderr "another mmsim run" "the lock is named"
 kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
 expect 0 "--summary" -- "$mmsim" run "$work/small.json" -o "$work/sum" --frames 0-1 --summary "$work/summary.json"
 grep -q '"scene_hash"' "$work/summary.json" || { echo "FAIL: --summary wrote no summary"; failures=$((failures + 1)); }
+# The weak compressibility actually reached: above 0 (the block falls and lands) and far below
+# the 0.5 at which a run stops.
+sed -n 's/.*"max_compression": *\([-0-9.e+]*\).*/\1/p' "$work/summary.json" | awk 'END { exit !(NR == 1 && $1 > 0 && $1 < 0.1) }' ||
+  { echo "FAIL: --summary: max_compression missing or outside (0, 0.1)"; failures=$((failures + 1)); }
 
 # The corpus of broken scenes: documented exit code, one line naming the file and the key, and
 # nothing written.
