@@ -18,8 +18,13 @@
 // gradient and neighbours as the velocity gradient) does not mend the cantilever either: its
 // period is 16 % short with the present guard and 21 % long with the full correction (guarded by
 // the moment matrix's condition, or with its eigenvalues clamped at 0.25), against 4.1 % short
-// now. The likely remaining cause is the pressure, whose continuity density is uncorrected at
-// the surface; the fix is a corrected total-stress form for solids, density rate included.
+// now. Removing the rigid rotation from the strain rate where the correction is refused
+// (D = sym(G - W M) with the spin W of the fully corrected gradient G M^-1), scaled by 3 / tr M,
+// passes this test (corners 0.89 with the rotation term against 0.87 without; mean sqrt J2
+// 140 -> 148 Pa with it, 157 -> 316 Pa without) but makes the cantilever 28 % slow, and 26 %
+// with the continuity density of solids corrected the same way. So the cantilever's 4 %
+// agreement rests on the spin misread as strain at its four edges, which stiffens them: the
+// softness it hides is still to be found before the cube can pass without the beam failing.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
