@@ -19,10 +19,11 @@
 // period is 16 % short with the present guard and 21 % long with the full correction (guarded by
 // the moment matrix's condition, or with its eigenvalues clamped at 0.25), against 4.1 % short
 // now. Removing the rigid rotation from the strain rate where the correction is refused
-// (D = sym(G - W M) with the spin W of the fully corrected gradient G M^-1), scaled by 3 / tr M,
-// passes this test (corners 0.89 with the rotation term against 0.87 without; mean sqrt J2
-// 140 -> 148 Pa with it, 157 -> 316 Pa without) but makes the cantilever 28 % slow, and 26 %
-// with the continuity density of solids corrected the same way. So the cantilever's 4 %
+// (D = sym(G - W M) with the spin W of the fully corrected gradient G M^-1) nearly passes this
+// test (corners 0.89 with the rotation term against 0.87 without, short of the 0.03 margin;
+// mean sqrt J2 140 -> 148 Pa with it, 157 -> 316 Pa without), and with D scaled by 3 / tr M it
+// passes every check here; but the cantilever then runs 28 % slow (26 % with the continuity
+// density of solids corrected the same way), and more than 30 % slow unscaled. So the cantilever's 4 %
 // agreement rests on the spin misread as strain at its four edges, which stiffens them: the
 // softness it hides is still to be found before the cube can pass without the beam failing.
 #include <catch2/catch.hpp>
