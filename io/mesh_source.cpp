@@ -84,57 +84,45 @@ TriangleMesh readObjMesh(const std::string& path) {
     return mesh;
 }
 
-std::vector<Vec3> sampleMesh(const ShapeConfig& shape, double dx) {
+struct MeshVolume::Field {
+    openvdb::FloatGrid::Ptr sdf;
+};
+
+MeshVolume::MeshVolume(const ShapeConfig& shape)
+    : mesh_(readObjMesh(shape.file)), scale_(shape.scale), translate_(shape.translate) {
+    if (mesh_.openEdges > 0)
+        spdlog::warn("'{}' is not closed: {} edges belong to one face only; inside and outside may be misjudged "
+                     "near the openings", shape.file, mesh_.openEdges);
+    lower_ = {1e300, 1e300, 1e300};
+    upper_ = {-1e300, -1e300, -1e300};
+    for (auto& v : mesh_.vertices)
+        for (std::size_t k = 0; k < 3; ++k) {
+            v[k] = float(scale_ * double(v[k]) + translate_[k]);  // world space from here on
+            lower_[k] = std::min(lower_[k], double(v[k]));
+            upper_[k] = std::max(upper_[k], double(v[k]));
+        }
+}
+
+MeshVolume::~MeshVolume() = default;
+
+void MeshVolume::buildDistanceField(double voxel) {
     static std::once_flag once;
     std::call_once(once, [] { openvdb::initialize(); });
-    const TriangleMesh mesh = readObjMesh(shape.file);
-    if (mesh.openEdges > 0)
-        spdlog::warn("'{}' is not closed: {} edges belong to one face only; inside and outside may be misjudged "
-                     "near the openings", shape.file, mesh.openEdges);
-
-    // The distance field at half the particle spacing, so that the inside test at a lattice point
-    // interpolates between samples no farther apart than half a particle.
-    const double voxel = 0.5 * dx;
     const openvdb::math::Transform::Ptr xform = openvdb::math::Transform::createLinearTransform(voxel);
     std::vector<openvdb::Vec3s> points;
-    points.reserve(mesh.vertices.size());
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-    for (const auto& v : mesh.vertices) {
-        openvdb::Vec3d w;
-        for (int k = 0; k < 3; ++k) {
-            w[k] = shape.scale * double(v[std::size_t(k)]) + shape.translate[std::size_t(k)];
-            lo[k] = std::min(lo[k], w[k]);
-            hi[k] = std::max(hi[k], w[k]);
-        }
-        points.push_back(openvdb::Vec3s(w));  // world space: meshToLevelSet applies xform
-    }
+    points.reserve(mesh_.vertices.size());
+    for (const auto& v : mesh_.vertices) points.emplace_back(v[0], v[1], v[2]);
     std::vector<openvdb::Vec3I> triangles;
-    triangles.reserve(mesh.triangles.size());
-    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-    long first[3], last[3];
-    double count = 1.0;
-    for (int k = 0; k < 3; ++k) {
-        first[k] = long(std::ceil(lo[k] / dx - 0.5 - 1e-9));
-        last[k] = long(std::floor(hi[k] / dx - 0.5 + 1e-9));
-        count *= double(std::max(0L, last[k] - first[k] + 1));
-    }
-    if (count > 1e9)
-        throw Error(ExitCode::InvalidScene, "'" + shape.file + "' scaled by " + std::to_string(shape.scale) +
-                                                " would make about " + std::to_string(long(count)) +
-                                                " particles at this spacing; at most 1e9 are allowed");
+    triangles.reserve(mesh_.triangles.size());
+    for (const auto& t : mesh_.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     // meshToLevelSet flood-fills the sign, so the field is negative everywhere inside, not only
-    // in the narrow band: one trilinear lookup per lattice point tells inside from outside.
-    const openvdb::FloatGrid::Ptr sdf = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(
-        *xform, points, triangles, /*halfWidth=*/3.0f);
-    const openvdb::tools::GridSampler<openvdb::FloatGrid, openvdb::tools::BoxSampler> inside(*sdf);
-    std::vector<Vec3> out;
-    for (long z = first[2]; z <= last[2]; ++z)
-        for (long y = first[1]; y <= last[1]; ++y)
-            for (long x = first[0]; x <= last[0]; ++x) {
-                const openvdb::Vec3d p((x + 0.5) * dx, (y + 0.5) * dx, (z + 0.5) * dx);
-                if (inside.wsSample(p) < 0.0f) out.push_back(Vec3{float(p[0]), float(p[1]), float(p[2])});
-            }
-    return out;
+    // in its narrow band: one trilinear lookup per point tells inside from outside.
+    field_ = std::make_unique<Field>();
+    field_->sdf = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*xform, points, triangles, /*halfWidth=*/3.0f);
+}
+
+bool MeshVolume::contains(const Vec3d& p) const {
+    return openvdb::tools::BoxSampler::sample(field_->sdf->tree(), field_->sdf->worldToIndex(openvdb::Vec3d(p[0], p[1], p[2]))) < 0.0f;
 }
 
 }  // namespace mmsim

@@ -1,13 +1,13 @@
 #pragma once
-// Sources from triangle meshes: a Wavefront OBJ file read into a triangle list, turned into a
-// signed distance field by OpenVDB's mesh-to-level-set, and the scene's lattice filled where
-// the distance is negative (inside). OpenVDB stays behind this header, in mesh_source.cpp.
+// Sources from triangle meshes: a Wavefront OBJ file read into a triangle list, and its inside
+// as the negative part of a signed distance field that OpenVDB's mesh-to-level-set builds.
+// OpenVDB stays behind this header, in mesh_source.cpp; io/scene_setup.cpp fills the lattice.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "io/scene.h"
-#include "kernels/vec3.h"
 
 namespace mmsim {
 
@@ -23,9 +23,25 @@ struct TriangleMesh {
 /// statement, no faces) is InvalidScene naming the file and line.
 TriangleMesh readObjMesh(const std::string& path);
 
-/// Lattice points {(i + 1/2) dx} inside the mesh of a "mesh" shape, placed at
-/// scale * x_mesh + translate. Throws as readObjMesh does, and InvalidScene for a lattice
-/// beyond the particle limit.
-std::vector<Vec3> sampleMesh(const ShapeConfig& shape, double dx);
+/// The inside of a "mesh" shape's file, placed at scale * x_file + translate. Reading it gives
+/// the bounding box; the distance field is built on request, once the lattice it will fill is
+/// known to be of an allowed size. Warns about an open mesh.
+class MeshVolume {
+public:
+    explicit MeshVolume(const ShapeConfig& shape);
+    ~MeshVolume();
+    Vec3d lower() const { return lower_; }
+    Vec3d upper() const { return upper_; }
+    /// The signed distance at voxel size `voxel`, before contains().
+    void buildDistanceField(double voxel);
+    bool contains(const Vec3d& point) const;
+
+private:
+    struct Field;
+    TriangleMesh mesh_;
+    double scale_;
+    Vec3d translate_, lower_, upper_;
+    std::unique_ptr<Field> field_;
+};
 
 }  // namespace mmsim

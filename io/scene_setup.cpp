@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 #include "io/json_reader.h"
 #include "io/mesh_source.h"
@@ -58,18 +59,31 @@ Vec3d shapeCentre(const ShapeConfig& shape) {
     return shape.center;
 }
 
-std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
-    if (shape.type == "mesh") return sampleMesh(shape, dx);
+std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx, const std::string& key) {
     Vec3d lo = shape.min, hi = shape.max;
-    if (shape.type != "box")
+    std::unique_ptr<MeshVolume> mesh;
+    if (shape.type == "mesh") {
+        try {
+            mesh = std::make_unique<MeshVolume>(shape);
+        } catch (const Error& e) {
+            if (key.empty()) throw;
+            throw Error(e.code(), key + ".file: " + e.what());
+        }
+        lo = mesh->lower();
+        hi = mesh->upper();
+    } else if (shape.type != "box") {
         for (int k = 0; k < 3; ++k) {
             lo[k] = shape.center[k] - shape.radius;
             hi[k] = shape.center[k] + shape.radius;
         }
+    }
     if (shape.type == "cylinder") lo[1] = shape.center[1], hi[1] = shape.center[1] + shape.height;
     long first[3], last[3];
     for (int k = 0; k < 3; ++k) latticeRange(lo[k], hi[k], dx, first[k], last[k]);
     checkLatticeSize(first, last, dx);
+    // At half the spacing the inside test interpolates between distance samples no farther
+    // apart than half a particle.
+    if (mesh) mesh->buildDistanceField(0.5 * dx);
     std::vector<Vec3> points;
     for (long z = first[2]; z <= last[2]; ++z)
         for (long y = first[1]; y <= last[1]; ++y)
@@ -78,13 +92,14 @@ std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx) {
                 const double dxc = p[0] - shape.center[0], dyc = p[1] - shape.center[1], dzc = p[2] - shape.center[2];
                 if (shape.type == "sphere" && dxc * dxc + dyc * dyc + dzc * dzc > shape.radius * shape.radius) continue;
                 if (shape.type == "cylinder" && dxc * dxc + dzc * dzc > shape.radius * shape.radius) continue;
+                if (mesh && !mesh->contains(p)) continue;
                 points.push_back(toVec3(p));
             }
     return points;
 }
 
-std::vector<Vec3> sampleBoundary(const BoundaryConfig& b, double dx) {
-    if (b.mode == "solid") return sampleShape(b.shape, dx);
+std::vector<Vec3> sampleBoundary(const BoundaryConfig& b, double dx, const std::string& key) {
+    if (b.mode == "solid") return sampleShape(b.shape, dx, key);
     if (b.shape.type != "box") throw Error(ExitCode::InvalidScene, "boundaries: a container must be a box");
     // The container's walls are the lattice layers just outside the box, so that boundary and
     // fluid particles form one continuous lattice at the wall.
@@ -110,18 +125,6 @@ std::vector<Vec3> sampleBoundary(const BoundaryConfig& b, double dx) {
     return points;
 }
 
-namespace {
-/// sampleShape, with a mesh file's errors keyed by the scene path of its "file".
-std::vector<Vec3> sampleShapeOf(const std::string& key, const ShapeConfig& shape, double dx) {
-    try {
-        return sampleShape(shape, dx);
-    } catch (const Error& e) {
-        if (shape.type != "mesh") throw;
-        throw Error(e.code(), key + ".file: " + e.what());
-    }
-}
-}  // namespace
-
 SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     const SimulationConfig& sim = scene.simulation;
     SimulationSetup s;
@@ -140,7 +143,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     std::vector<int> sourceOf;  // source index of each particle, for the initial pressure
     for (const SourceConfig& src : scene.sources) {
         const std::string key = "sources[" + std::to_string(&src - scene.sources.data()) + "]";
-        std::vector<Vec3> pts = sampleShapeOf(key, src.shape, sim.particleSpacing);
+        std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing, key);
         if (pts.empty())
             sceneError(key,
                        "holds no particle at simulation.particle_spacing = " + std::to_string(sim.particleSpacing) +
@@ -169,9 +172,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         for (int source : sourceOf) s.fixed.push_back(scene.sources[std::size_t(source)].fixed ? 1u : 0u);
     for (const BoundaryConfig& b : scene.boundaries) {
         const std::vector<Vec3> pts =
-            b.mode == "solid" ? sampleShapeOf("boundaries[" + std::to_string(&b - scene.boundaries.data()) + "]", b.shape,
-                                              sim.particleSpacing)
-                              : sampleBoundary(b, sim.particleSpacing);
+            sampleBoundary(b, sim.particleSpacing, "boundaries[" + std::to_string(&b - scene.boundaries.data()) + "]");
         s.boundaryPosition.insert(s.boundaryPosition.end(), pts.begin(), pts.end());
         s.boundaryVolume.insert(s.boundaryVolume.end(), pts.size(), latticeVolume);
         s.boundaryViscosity.insert(s.boundaryViscosity.end(), pts.size(), float(b.viscosity));

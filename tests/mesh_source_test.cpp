@@ -145,6 +145,16 @@ TEST_CASE("a mesh cube of quads fills exactly the lattice points of the box", "[
     CHECK(m.triangles.size() == 12);
     CHECK(m.openEdges == 0);
     CHECK(readObjMesh(writeFile("open_cube.obj", cubeObj(false))).openEdges == 4);
+
+    // A mistyped scale is refused before any distance field is built.
+    mesh.scale = 1e4;
+    try {
+        sampleShape(mesh, dx);
+        FAIL("a 1e15-particle mesh was accepted");
+    } catch (const Error& e) {
+        CHECK(e.code() == ExitCode::InvalidScene);
+        CHECK_THAT(std::string(e.what()), Catch::Contains("simulation.particle_spacing") && Catch::Contains("at most"));
+    }
 }
 
 TEST_CASE("files that are not meshes are refused with the file and line named", "[unit][mesh]") {
