@@ -23,7 +23,8 @@
 // test (corners 0.89 with the rotation term against 0.87 without, short of the 0.03 margin;
 // mean sqrt J2 140 -> 148 Pa with it, 157 -> 316 Pa without), and with D scaled by 3 / tr M it
 // passes every check here; but the cantilever then runs 28 % slow (26 % with the continuity
-// density of solids corrected the same way), and more than 30 % slow unscaled. So the cantilever's 4 %
+// density of solids corrected the same way), and more than 30 % slow unscaled; at 9 particles
+// across the scaled variant compresses the beam past the explosion bound within 0.11 s. So the cantilever's 4 %
 // agreement rests on the spin misread as strain at its four edges, which stiffens them: the
 // softness it hides is still to be found before the cube can pass without the beam failing.
 #include <catch2/catch.hpp>
