@@ -86,13 +86,18 @@ TEST_CASE("a non-finite velocity stops the run as a solver failure", "[unit][sol
     }
 }
 
-TEST_CASE("an exploding velocity stops the run and names the particle", "[unit][solver]") {
+namespace {
+/// Sets one value of one field of particle `index` of the colliding blocks and checks that the
+/// next time step fails with `message` and names that particle.
+void checkExplosion(const char* name, std::size_t index, float value, const std::string& message) {
     Simulation sim(buildSetup(collidingBlocks(), Backend::Cpu));
     sim.initialize();
-    std::vector<float> v = sim.particles().downloadFloats(field::velocity);
-    const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
-    v[3 * 11] = 1e4f;  // 500 times the speed of sound (20 m/s)
-    sim.particles().uploadFloats(field::velocity, v);
+    CHECK_NOTHROW(sim.chooseTimeStep());  // the scene as built is well inside the bounds
+    std::vector<float> values = sim.particles().downloadFloats(name);
+    const std::size_t components = values.size() / std::size_t(sim.particles().size());
+    const uint32_t id = sim.particles().downloadWords(field::id)[index];
+    values[components * index] = value;
+    sim.particles().uploadFloats(name, values);
     try {
         sim.chooseTimeStep();
         FAIL("no failure reported");
@@ -100,27 +105,17 @@ TEST_CASE("an exploding velocity stops the run and names the particle", "[unit][
         const std::string what = e.what();
         INFO(what);
         CHECK(e.code() == ExitCode::SolverFailure);
-        CHECK(what.find("velocity exploded") != std::string::npos);
-        CHECK(what.find("particle id " + std::to_string(ids[11]) + " ") != std::string::npos);
+        CHECK(what.find(message) != std::string::npos);
+        CHECK(what.find("particle id " + std::to_string(id) + " ") != std::string::npos);
     }
+}
+}  // namespace
+
+TEST_CASE("an exploding velocity stops the run and names the particle", "[unit][solver]") {
+    checkExplosion(field::velocity, 11, 1e4f, "velocity exploded");  // 500 times the speed of sound (20 m/s)
 }
 
 TEST_CASE("an exploding density stops the run and names the particle", "[unit][solver]") {
-    Simulation sim(buildSetup(collidingBlocks(), Backend::Cpu));
-    sim.initialize();
-    std::vector<float> rho = sim.particles().downloadFloats(field::density);
-    const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
-    CHECK_NOTHROW(sim.chooseTimeStep());  // the scene as built is well inside the bound
-    rho[7] *= 1.0f + 1.01f * Simulation::kMaxCompression;
-    sim.particles().uploadFloats(field::density, rho);
-    try {
-        sim.chooseTimeStep();
-        FAIL("no failure reported");
-    } catch (const Error& e) {
-        const std::string what = e.what();
-        INFO(what);
-        CHECK(e.code() == ExitCode::SolverFailure);
-        CHECK(what.find("density exploded") != std::string::npos);
-        CHECK(what.find("particle id " + std::to_string(ids[7]) + " ") != std::string::npos);
-    }
+    // The blocks' water at 1000 kg/m^3, compressed just past the bound.
+    checkExplosion(field::density, 7, 1000.0f * (1.0f + 1.01f * Simulation::kMaxCompression), "density exploded");
 }
