@@ -238,11 +238,7 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         writeFrame(frame);
         if (every > 0 && frame % every == 0) writeCheckpointAfter(frame);
         const FrameProgress progress{frame, lastFrame, startFrame, sim.time(), steps, steps > 0 ? ms / double(steps) : 0.0};
-        if (options.onFrame)
-            options.onFrame(progress);
-        else
-            spdlog::info("frame {}/{}  t = {:.4f} s  {} steps  {:.3f} ms/step", frame, lastFrame, progress.time, steps,
-                         progress.msPerStep);
+        if (options.onFrame) options.onFrame(progress);
     }
     if (lastCheckpoint != lastFrame && lastFrame > startFrame) writeCheckpointAfter(lastFrame);
     writer.finish();  // the run ends only when the last frame is on disk

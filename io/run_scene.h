@@ -22,7 +22,7 @@ struct RunOptions {
     bool resume = false;  // continue from the newest valid checkpoint in outputDir
     bool force = false;   // write into a folder that holds another scene's (or settings') caches
     const volatile int* stop = nullptr;  // set by a signal: checkpoint and stop after this step
-    std::function<void(const FrameProgress&)> onFrame;  // after each frame; none: a log line
+    std::function<void(const FrameProgress&)> onFrame;  // after each frame (io/progress.h reports it)
 };
 
 struct RunResult {

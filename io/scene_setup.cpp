@@ -100,7 +100,6 @@ std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx, const std::st
 
 std::vector<Vec3> sampleBoundary(const BoundaryConfig& b, double dx, const std::string& key) {
     if (b.mode == "solid") return sampleShape(b.shape, dx, key);
-    if (b.shape.type != "box") throw Error(ExitCode::InvalidScene, "boundaries: a container must be a box");
     // The container's walls are the lattice layers just outside the box, so that boundary and
     // fluid particles form one continuous lattice at the wall.
     long first[3], last[3];

@@ -17,7 +17,7 @@ Vec3d shapeCentre(const ShapeConfig& shape);
 std::vector<Vec3> sampleShape(const ShapeConfig& shape, double spacing, const std::string& key = "");
 
 /// Boundary particles of one boundary: `layers` lattice layers around a container box (sides in
-/// openSides left open) or filling a solid shape.
+/// openSides left open; parseScene allows only boxes as containers) or filling a solid shape.
 std::vector<Vec3> sampleBoundary(const BoundaryConfig& boundary, double spacing, const std::string& key = "");
 
 }  // namespace mmsim
