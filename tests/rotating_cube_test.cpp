@@ -6,27 +6,38 @@
 // cube loses its corners faster and its stress grows. Both runs are compared, so the test fails
 // if the rotation term is dropped or has the wrong sign.
 //
-// Hidden ([.]) because the solver does not pass it yet: at edges and corners, where the
+// Hidden ([.]) because the solver does not pass it yet. At edges and corners, where the
 // Bonet-Lok correction is refused (kernels/elastoplastic.h), the uncorrected velocity gradient
 // reads the rigid spin as a strain rate, and the Jaumann cube ends worse than the one without
-// (after one turn at 2 turns/s: corners 0.89 against 0.95, sqrt J2 up to 2.0 kPa against the
-// centrifugal 0.1 kPa). Correcting the gradient everywhere (clamped eigenvalues of the moment
-// matrix) passes this test (corners 0.90 against 0.83 after six turns, mean sqrt J2 steady at
-// 0.13 kPa) but makes the cantilever 17 % too slow at 6 particles across and unstable at 9.
-// Making the stress divergence the variational partner of the corrected gradient (Bonet & Lok
-// 1999: a_i = sum_j m_j / (rho_i rho_j) (s_i L_i^T + s_j L_j^T) grad W_ij, with the same spiky
-// gradient and neighbours as the velocity gradient) does not mend the cantilever either: its
-// period is 16 % short with the present guard and 21 % long with the full correction (guarded by
-// the moment matrix's condition, or with its eigenvalues clamped at 0.25), against 4.1 % short
-// now. Removing the rigid rotation from the strain rate where the correction is refused
-// (D = sym(G - W M) with the spin W of the fully corrected gradient G M^-1) nearly passes this
-// test (corners 0.89 with the rotation term against 0.87 without, short of the 0.03 margin;
-// mean sqrt J2 140 -> 148 Pa with it, 157 -> 316 Pa without), and with D scaled by 3 / tr M it
-// passes every check here; but the cantilever then runs 28 % slow (26 % with the continuity
-// density of solids corrected the same way), and more than 30 % slow unscaled; at 9 particles
-// across the scaled variant compresses the beam past the explosion bound within 0.11 s. So the cantilever's 4 %
-// agreement rests on the spin misread as strain at its four edges, which stiffens them: the
-// softness it hides is still to be found before the cube can pass without the beam failing.
+// (after one turn: corners 0.89 against 0.95, sqrt J2 up to 2.0 kPa against the centrifugal
+// 0.1 kPa). A stiffer cube (E = 40 kPa, 100 kPa at the same spin) explodes at t = 1.05 s and
+// 0.53 s. Every operator that turns rigid spin into no strain also makes the cantilever
+// (cantilever_test.cpp, 6 particles across, L = 10 h) too slow; its period error, and the
+// cube, for each tried variant:
+//
+//   variant                                                   beam period    cube
+//   present scheme                                            -4.1 %         fails (above)
+//   gradient corrected everywhere, eigenvalues >= 0.25        +30 %          passes; beam
+//                                                                            explodes at 8 across
+//   rotation removed where refused, D = sym(G - W M)          +34 %          corners 0.89/0.87
+//   ... scaled by 3 / tr M                                    +28 %          passes
+//   variational, first order (strain, continuity and the      +34/+17/+11 %  corners 0.85,
+//     force of the total stress as their adjoint)               at 4/6/8 across  sqrt J2 +39 %
+//   variational, quadratic moving least squares (ridge 1e-3)  +7.6 %         explodes at 1.6 s
+//   ... ridge 0.1                                             +14 %          only sqrt J2 +41 %
+//
+// What this shows: the present scheme's 4 % agreement in bending is a cancellation. Its axial
+// mode (a clamped bar's quarter wave) runs 14 % slow at 6 across and 11 % at 8: the free
+// surfaces under-read the strain. The first-order variational scheme gets the axial mode
+// within 3 %, and its bending error does not depend on the slenderness (+22, +17, +16 % at
+// L/h = 5, 10, 15), so it is no shear effect. It matches a beam that is half a spacing thinner
+// than the particles, which fits a one-sided neighbourhood differentiating the bending field
+// u_x = -kappa x y (quadratic) as if from inside the surface. A quadratic fit removes most of
+// it, but at the cube's corners, where only an octant of
+// neighbours is left, it is noisy and the cube explodes. A damping penalty on the part of the
+// velocity that is not linear (Ganzenmueller 2015-style hourglass control, in rate form) does
+// not move the beam's period. What is still missing is a quadratic-consistent operator that is
+// stable at corners.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
