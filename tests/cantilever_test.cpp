@@ -3,7 +3,10 @@
 // its first bending mode. Its period must match Euler-Bernoulli theory,
 //   omega_1 = (1.8751 / L)^2 sqrt(E I / (rho A)),  I / A = h^2 / 12,
 // within 5 %: shear and rotary inertia lower the true frequency of a beam this slender by
-// about 1 %, the clamp's compliance a little more; the rest is the method's error.
+// about 1 %, the clamp's compliance a little more; the rest is the method's error. The present
+// agreement (4.1 % short at 6 particles across) is a cancellation of two errors of the free
+// surfaces, measured in rotating_cube_test.cpp: the strain they under-read (the axial mode of
+// this beam runs 14 % slow) against the spin read as strain at the four edges.
 #include <catch2/catch.hpp>
 #include <cmath>
 

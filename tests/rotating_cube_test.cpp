@@ -24,7 +24,10 @@
 //   variational, first order (strain, continuity and the      +34/+17/+11 %  corners 0.85,
 //     force of the total stress as their adjoint)               at 4/6/8 across  sqrt J2 +39 %
 //   variational, quadratic moving least squares (ridge 1e-3)  +7.6 %         explodes at 1.6 s
-//   ... ridge 0.1                                             +14 %          only sqrt J2 +41 %
+//                                                             (+6.0 % at 8)  (0.8 s without
+//                                                                            artificial stress)
+//   ... ridge 0.1 at edges and corners only                   +9.5 %         explodes at 2.3 s
+//   ... ridge 0.1 everywhere                                  +14 %          only sqrt J2 +41 %
 //
 // What this shows: the present scheme's 4 % agreement in bending is a cancellation. Its axial
 // mode (a clamped bar's quarter wave) runs 14 % slow at 6 across and 11 % at 8: the free
