@@ -28,6 +28,7 @@
 //                                                                            artificial stress)
 //   ... ridge 0.1 at edges and corners only                   +9.5 %         explodes at 2.3 s
 //   ... ridge 0.1 everywhere                                  +14 %          only sqrt J2 +41 %
+//   ... with the present (non-variational) forces             -              explodes at 0.4 s
 //
 // What this shows: the present scheme's 4 % agreement in bending is a cancellation. Its axial
 // mode (a clamped bar's quarter wave) runs 14 % slow at 6 across and 11 % at 8: the free
