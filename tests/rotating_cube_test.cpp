@@ -15,33 +15,35 @@
 // (cantilever_test.cpp, 6 particles across, L = 10 h) too slow; its period error, and the
 // cube, for each tried variant:
 //
-//   variant                                                   beam period    cube
-//   present scheme                                            -4.1 %         fails (above)
-//   gradient corrected everywhere, eigenvalues >= 0.25        +30 %          passes; beam
-//                                                                            explodes at 8 across
-//   rotation removed where refused, D = sym(G - W M)          +34 %          corners 0.89/0.87
-//   ... scaled by 3 / tr M                                    +28 %          passes
-//   variational, first order (strain, continuity and the      +34/+17/+11 %  corners 0.85,
-//     force of the total stress as their adjoint)               at 4/6/8 across  sqrt J2 +39 %
-//   variational, quadratic moving least squares (ridge 1e-3)  +7.6 %         explodes at 1.6 s
-//                                                             (+6.0 % at 8)  (0.8 s without
-//                                                                            artificial stress)
-//   ... ridge 0.1 at edges and corners only                   +9.5 %         explodes at 2.3 s
-//   ... ridge 0.1 everywhere                                  +14 %          only sqrt J2 +41 %
-//   ... with the present (non-variational) forces             -              explodes at 0.4 s
+//   variant                                           beam period     cube
+//   present scheme                                    -4.1 %          fails (above)
+//   gradient corrected everywhere, eigenvalues        +30 %           passes; the beam
+//     clamped at 0.25                                                 explodes at 8 across
+//   rotation removed where refused, D = sym(G - W M)  +34 %           corners 0.89 / 0.87
+//   ... scaled by 3 / tr M                            +28 %           passes
+//   variational, first order: strain, continuity,     +34, +17, +11 % corners 0.85,
+//     and the total stress's force as their adjoint   at 4, 6, 8      sqrt J2 +39 %
+//   variational, quadratic moving least squares       +7.6 %; at 8:   explodes at 1.6 s;
+//     (ridge 1e-3 on the quadratic terms)             +6.0 %, +4.0 %  at CFL 0.15 instead
+//                                                     without the     of 0.4 it passes:
+//                                                     artificial      corners 0.970 against
+//                                                     stress          0.926, sqrt J2 -3 %
+//   ... ridge 0.1 at edges and corners only           +9.5 %          explodes at 2.3 s
+//   ... ridge 0.1 everywhere                          +14 %           only sqrt J2 +41 %
+//   ... with the present (non-variational) forces     -               explodes at 0.4 s
 //
 // What this shows: the present scheme's 4 % agreement in bending is a cancellation. Its axial
 // mode (a clamped bar's quarter wave) runs 14 % slow at 6 across and 11 % at 8: the free
 // surfaces under-read the strain. The first-order variational scheme gets the axial mode
 // within 3 %, and its bending error does not depend on the slenderness (+22, +17, +16 % at
-// L/h = 5, 10, 15), so it is no shear effect. It matches a beam that is half a spacing thinner
-// than the particles, which fits a one-sided neighbourhood differentiating the bending field
-// u_x = -kappa x y (quadratic) as if from inside the surface. A quadratic fit removes most of
-// it, but at the cube's corners, where only an octant of
-// neighbours is left, it is noisy and the cube explodes. A damping penalty on the part of the
-// velocity that is not linear (Ganzenmueller 2015-style hourglass control, in rate form) does
-// not move the beam's period. What is still missing is a quadratic-consistent operator that is
-// stable at corners.
+// L/h = 5, 10, 15), so it is no shear effect. It matches a beam half a spacing thinner than
+// its particles, which fits a one-sided neighbourhood differentiating the quadratic bending
+// field u_x = -kappa x y as if from inside the surface. The quadratic fit removes most of it.
+// Its cube explodes at the default CFL number and passes at 0.15, which points to the
+// time step: the one-sided quadratic weights at the surfaces likely stiffen the fastest mode. A
+// damping penalty on the part of the velocity that is not linear (hourglass control in rate
+// form) does not move the beam's period. The way to pass both tests is therefore the quadratic
+// variational operators for solids with a time-step bound that accounts for their weights.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
