@@ -28,9 +28,11 @@
 //                                                     without the     of 0.4 it passes:
 //                                                     artificial      corners 0.970 against
 //                                                     stress          0.926, sqrt J2 -3 %;
-//                                                                     without the artificial
-//                                                                     stress it blows up
-//                                                                     there too (1.4 s)
+//                                                                     with artificial stress
+//                                                                     0 or 0.1 instead of 0.3
+//                                                                     it blows up there too
+//                                                                     (1.4 s, 1.7 s); the beam
+//                                                                     at 8 with 0.1: +4.6 %
 //   ... ridge 0.1 at edges and corners only           +9.5 %          explodes at 2.3 s
 //   ... ridge 0.1 everywhere                          +14 %           only sqrt J2 +41 %
 //   ... with the present (non-variational) forces     -               explodes at 0.4 s
@@ -47,8 +49,8 @@
 // damping penalty on the part of the velocity that is not linear (hourglass control in rate
 // form) does not move the beam's period. The way to pass both tests is therefore the quadratic
 // variational operators for solids with a time-step bound that accounts for their weights,
-// and an artificial stress that holds the cube under tension without softening the beam by
-// the 2 % it costs now.
+// and an artificial stress that holds the cube under tension without softening the beam past
+// the bound.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
