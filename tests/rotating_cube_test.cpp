@@ -32,7 +32,14 @@
 //                                                                     0 or 0.1 instead of 0.3
 //                                                                     it blows up there too
 //                                                                     (1.4 s, 1.7 s); the beam
-//                                                                     at 8 with 0.1: +4.6 %
+//                                                                     at 8 with 0.1: +4.6 %;
+//                                                                     with 0.2 the cube holds
+//                                                                     (corners 0.970, sqrt J2
+//                                                                     -18 %), and without the
+//                                                                     Jaumann term its corners
+//                                                                     fly out (1.27), which the
+//                                                                     last check, written for
+//                                                                     corners pulled in, misses
 //   ... ridge 0.1 at edges and corners only           +9.5 %          explodes at 2.3 s
 //   ... ridge 0.1 everywhere                          +14 %           only sqrt J2 +41 %
 //   ... with the present (non-variational) forces     -               explodes at 0.4 s
