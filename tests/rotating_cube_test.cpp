@@ -33,7 +33,8 @@
 //                                                                     it blows up there too
 //                                                                     (1.4 s, 1.7 s); the beam
 //                                                                     at 8 with 0.1: +4.6 %;
-//                                                                     with 0.2 the cube holds
+//                                                                     with 0.2 the beam is
+//                                                                     +5.2 % and the cube holds
 //                                                                     (corners 0.970, sqrt J2
 //                                                                     -18 %), and without the
 //                                                                     Jaumann term its corners
