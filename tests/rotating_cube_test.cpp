@@ -23,27 +23,23 @@
 //   ... scaled by 3 / tr M                            +28 %           passes
 //   variational, first order: strain, continuity,     +34, +17, +11 % corners 0.85,
 //     and the total stress's force as their adjoint   at 4, 6, 8      sqrt J2 +39 %
-//   variational, quadratic moving least squares       +7.6 %; at 8:   explodes at 1.6 s;
-//     (ridge 1e-3 on the quadratic terms)             +6.0 %, +4.0 %  at CFL 0.15 instead
-//                                                     without the     of 0.4 it passes:
-//                                                     artificial      corners 0.970 against
-//                                                     stress          0.926, sqrt J2 -3 %;
-//                                                                     with artificial stress
-//                                                                     0 or 0.1 instead of 0.3
-//                                                                     it blows up there too
-//                                                                     (1.4 s, 1.7 s); the beam
-//                                                                     at 8 with 0.1: +4.6 %;
-//                                                                     with 0.2 the beam is
-//                                                                     +5.2 % and the cube holds
-//                                                                     (corners 0.970, sqrt J2
-//                                                                     -18 %), and without the
-//                                                                     Jaumann term its corners
-//                                                                     fly out (1.27), which the
-//                                                                     last check, written for
-//                                                                     corners pulled in, misses
+//   variational, quadratic moving least squares       +7.6 %          explodes at 1.6 s;
+//     (ridge 1e-3 on the quadratic terms)                             passes at CFL 0.15
 //   ... ridge 0.1 at edges and corners only           +9.5 %          explodes at 2.3 s
 //   ... ridge 0.1 everywhere                          +14 %           only sqrt J2 +41 %
 //   ... with the present (non-variational) forces     -               explodes at 0.4 s
+//
+// The quadratic scheme against the artificial stress epsilon (beam at 8 particles across and
+// the default CFL 0.4; cube at CFL 0.15):
+//
+//   epsilon   beam period   cube
+//   0.3       +6.0 %        passes: corners 0.970 against 0.926 without the Jaumann term,
+//                           sqrt J2 -3 % over six turns
+//   0.2       +5.2 %        holds (corners 0.970, sqrt J2 -18 %); without the Jaumann term its
+//                           corners fly out (1.27), which the last check, written for corners
+//                           pulled in, misses
+//   0.1       +4.6 %        blows up at 1.7 s
+//   0         +4.0 %        blows up at 1.4 s
 //
 // What this shows: the present scheme's 4 % agreement in bending is a cancellation. Its axial
 // mode (a clamped bar's quarter wave) runs 14 % slow at 6 across and 11 % at 8: the free
