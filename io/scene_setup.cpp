@@ -230,6 +230,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             solid.cohesion = dp.gammaC;
             solid.returnMapping = m.returnMapping ? 1 : 0;
             solid.artificialStress = float(m.artificialStress);
+            f.solidPairs = 1;
             // Solids may carry tension, except granular matter beyond its cone's apex (tension
             // cracking: p >= -gamma_c / (3 alpha), so p >= 0 for cohesionless sand).
             f.pressureFloor = -3.0e38f;
@@ -243,8 +244,8 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         f.eosExponent = m.kind == "fluid" ? 7 : 1;
         f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : m.kind == "fluid" ? 10.0f * expected : bulkSpeed;
         // Fastest wave: sound in a liquid; in a solid the P wave of bulk rho0 c0^2 and shear G.
-        s.maxSignalSpeed = std::max(s.maxSignalSpeed, std::sqrt(f.soundSpeed * f.soundSpeed +
-                                                                4.0f / 3.0f * solid.shearModulus / f.restDensity));
+        solid.waveSpeed = std::sqrt(f.soundSpeed * f.soundSpeed + 4.0f / 3.0f * solid.shearModulus / f.restDensity);
+        s.maxSignalSpeed = std::max(s.maxSignalSpeed, solid.waveSpeed);
         f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / float(f.eosExponent);
         // Granular matter: the density where the pressure floor binds, rho0 (floor / B + 1)^(1 /
         // gamma). (Liquids keep their dilation: delta-SPH diffuses it away, and a floor there

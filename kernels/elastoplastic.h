@@ -1,13 +1,12 @@
 #pragma once
-// Elastoplastic solids (paper section 3, model.md section 2): velocity gradients, the
-// deviatoric stress rate with the Jaumann term (5, 8), the Drucker-Prager plastic multiplier
-// (6), return mapping for granular material (Bui et al. 2008), the divergence of the deviatoric
-// stress in the momentum equation (2), and artificial stress against the tensile instability
-// (Monaghan 2000; Gray, Monaghan & Swift 2001).
+// Elastoplastic solids (paper section 3, model.md section 2): the deviatoric stress rate with
+// the Jaumann term (5, 8), the Drucker-Prager plastic multiplier (6), return mapping for
+// granular material (Bui et al. 2008), and artificial stress against the tensile instability
+// (Monaghan 2000; Gray, Monaghan & Swift 2001). The velocity gradient these read and the force
+// of the stress in the momentum equation (2) are in kernels/solid_operators.h.
+#include <cmath>
 #include <cstdint>
 
-#include "kernels/neighbour_grid.h"
-#include "kernels/sph_kernel.h"
 #include "kernels/tensor.h"
 
 namespace mmsim {
@@ -23,6 +22,7 @@ struct SolidMaterial {
     int returnMapping;     // granular: scale the stress back onto the yield cone after each update
     int jaumann;           // 1: objective (Jaumann) rate; 0 only to show what it prevents
     float artificialStress;  // epsilon of the artificial stress; 0 turns it off
+    float waveSpeed;       // P wave sqrt(c0^2 + 4 G / (3 rho0)), for the time-step bound (m/s)
 };
 
 /// Drucker-Prager constants in 3D from friction angle phi, dilatancy psi (radians) and cohesion
@@ -35,53 +35,6 @@ inline DruckerPrager druckerPragerConstants(double phi, double psi, double kc) {
     return DruckerPrager{float(2.0 * std::sin(phi) / (s3 * (3.0 - std::sin(phi)))),
                          float(2.0 * std::sin(psi) / (s3 * (3.0 - std::sin(psi)))),
                          float(6.0 * kc * std::cos(phi) / (s3 * (3.0 - std::sin(phi))))};
-}
-
-struct VelocityGradientArgs {
-    const Vec3* position;
-    const Vec3* velocity;
-    const float* mass;
-    const float* density;
-    const uint32_t* material;
-    const SolidMaterial* solids;
-    GridView grid;
-    KernelParams kernel;
-    Mat3* gradient;  // out: (grad u)_ab = du_a / dx_b
-};
-
-/// (grad u)_i = [sum_j V_j (u_j - u_i) (x) grad W_ij] L_i, with the spiky gradient (26) over
-/// neighbours of the same material, and L_i = [sum_j V_j (x_j - x_i) (x) grad W_ij]^-1 the
-/// first-order correction (Bonet & Lok 1999), so that a linear velocity field is differentiated
-/// exactly even where the neighbourhood is cut by a free surface. Where the correction matrix
-/// is near singular (a particle with few neighbours, or neighbours all in one plane: det below
-/// 0.1 or an inverse entry beyond 4) the uncorrected sum is used.
-MM_INLINE void computeVelocityGradient(int i, const VelocityGradientArgs& a) {
-    const uint32_t mi = a.material[i];
-    if (a.solids[mi].model == 0) {
-        a.gradient[i] = zeroMat3();
-        return;
-    }
-    const Vec3 xi = a.position[i], vi = a.velocity[i];
-    Mat3 G = zeroMat3(), M = zeroMat3();
-    forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
-        if (r2 == 0.0f || a.material[j] != mi) return;
-        const Vec3 grad = spikyGradW(a.kernel, xij, sqrtf(r2));
-        const float Vj = a.mass[j] / a.density[j];
-        addOuter(G, a.velocity[j] - vi, grad, Vj);
-        addOuter(M, -1.0f * xij, grad, Vj);
-    });
-    const float d = det(M);
-    if (d > 0.1f) {
-        const Mat3 Minv = inverse(M, d);
-        float largest = 0.0f;
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c) largest = fmaxf(largest, fabsf(Minv.m[r][c]));
-        if (largest < 4.0f) {
-            a.gradient[i] = mul(G, Minv);
-            return;
-        }
-    }
-    a.gradient[i] = G;
 }
 
 /// Rate of the deviatoric stress, equations (5), (6), (8), for stress s at pressure p:
@@ -161,46 +114,6 @@ MM_INLINE SymTensor artificialStressOf(float epsilon, const SymTensor& s, float 
     for (int k = 0; k < 3; ++k) r[k] = eig[k] > 0.0f ? -epsilon * eig[k] / (rho * rho) : 0.0f;
     if (r[0] == 0.0f && r[1] == 0.0f && r[2] == 0.0f) return SymTensor{0, 0, 0, 0, 0, 0};
     return fromEigen(r, V);
-}
-
-struct StressForceArgs {
-    const Vec3* position;
-    const float* mass;
-    const float* density;
-    const uint32_t* material;
-    const SolidMaterial* solids;
-    const SymTensor* stress;
-    const SymTensor* artificial;  // R of each particle
-    GridView grid;
-    KernelParams kernel;
-    float spacingKernel;  // 1 / W(particle spacing), for f_ij = W(r) / W(dp)
-    Vec3* acceleration;   // in/out: the stress divergence is added
-};
-
-/// a_i += sum_j m_j (s_i / rho_i^2 + s_j / rho_j^2 + f_ij^4 (R_i + R_j)) . grad W_ij over
-/// neighbours of the same material: the div s / rho of (2) in the symmetric form that conserves
-/// momentum, plus the artificial stress whose f^4 = (W(r) / W(dp))^4 repels only pairs pulled
-/// closer than the spacing, against clumping under tension.
-MM_INLINE void addStressDivergence(int i, const StressForceArgs& a) {
-    const uint32_t mi = a.material[i];
-    if (a.solids[mi].model == 0) return;
-    const Vec3 xi = a.position[i];
-    const float rhoi = a.density[i];
-    const SymTensor si = (1.0f / (rhoi * rhoi)) * a.stress[i];
-    const SymTensor Ri = a.artificial[i];
-    Vec3 acc{0.0f, 0.0f, 0.0f};
-    forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
-        if (r2 == 0.0f || a.material[j] != mi) return;
-        const float r = sqrtf(r2);
-        const Vec3 grad = cubicGradW(a.kernel, xij, r);
-        const float rhoj = a.density[j];
-        SymTensor t = si + (1.0f / (rhoj * rhoj)) * a.stress[j];
-        const float f = cubicW(a.kernel, r) * a.spacingKernel;
-        const float f2 = f * f;
-        t = t + (f2 * f2) * (Ri + a.artificial[j]);
-        acc += a.mass[j] * mul(t, grad);
-    });
-    a.acceleration[i] += acc;
 }
 
 }  // namespace mmsim

@@ -23,6 +23,8 @@ struct FluidMaterial {
     float pressureFloor;        // p >= floor: 0 for liquids (a free surface must not pull), the cone
                                 // apex for granular tension cracking, -FLT_MAX for elastic solids
     float densityFloor;         // granular: the density at the pressure floor (0: none)
+    int solidPairs;             // 1: a solid, whose pairs within the material take their pressure
+                                // force and continuity from kernels/solid_operators.h
 };
 
 /// Static boundary particles: sampled walls, floors and boxes.
@@ -61,6 +63,7 @@ struct DensityRateArgs {
     BoundaryView boundary;
     KernelParams kernel;
     Vec3 gravity;
+    const Mat3* solidGradient;  // (grad u)_i of solid particles; null without solids
     float* densityRate;
 };
 
@@ -78,6 +81,9 @@ struct DensityRateArgs {
 /// particles' arrangement. With c0 = 10 u_max a fluid is compressed by about 0.5 %, and the
 /// summation's density error under disorder is of the same size, i.e. 100 % of rho g H; the
 /// continuity density also has no deficit at a free surface.
+/// A solid's pairs within its material take -rho_i tr (grad u)_i of the quadratic fit
+/// (kernels/solid_operators.h) instead of the first sum: it is exact for the bending field, and
+/// the pressure force of these pairs is its adjoint.
 MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -93,11 +99,12 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const Vec3 grad = cubicGradW(a.kernel, xij, sqrtf(r2));
         const float rhoj = a.density[j];
         const float Vj = a.mass[j] / rhoj;
-        divergence += Vj * dot(vi - a.velocity[j], grad);
+        const bool samePair = a.material[j] == a.material[i];
+        if (!(samePair && mi.solidPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
         const float ratioj = rhoj / a.materials[a.material[j]].restDensity;
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
-        if (a.material[j] == a.material[i])
+        if (samePair)
             diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
     });
     if (a.boundary.count > 0)
@@ -105,6 +112,10 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
             if (r2 == 0.0f) return;
             divergence += a.boundary.volume[b] * dot(vi, cubicGradW(a.kernel, xib, sqrtf(r2)));
         });
+    if (mi.solidPairs) {
+        const Mat3& G = a.solidGradient[i];
+        divergence -= G.m[0][0] + G.m[1][1] + G.m[2][2];
+    }
     a.densityRate[i] = rhoi * divergence + mi.densityDiffusion * h * mi.soundSpeed * diffusion;
 }
 
@@ -157,6 +168,8 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// The symmetric pressure form conserves linear momentum; walls act as particles of the
 /// extrapolated pressure p_b (extrapolateWallPressure); the viscous Laplacian is Morris et al.
 /// (1997). Walls are free-slip unless their artificial viscosity or friction is set.
+/// Pairs within one solid material leave out the pressure term: it is part of the total stress
+/// that the stress module's force carries (kernels/solid_operators.h).
 /// Coulomb friction against walls: the walls' push a_n (their pressure terms) sets a limit
 /// mu |a_n| on the tangential deceleration, which opposes the velocity along the wall and is
 /// capped at |u_t| / dt so that it stops a particle but never reverses it. Unlike a wall
@@ -182,8 +195,10 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         const float alpha = 0.5f * (mi.artificialViscosity + mj.artificialViscosity);
         const float c = 0.5f * (mi.soundSpeed + mj.soundSpeed);
         const float Pi = artificialViscosity(alpha, c, 0.5f * (rhoi + rhoj), h, vij, xij, r2);
-        const float prj = a.pressure[j] / (rhoj * rhoj);
-        acc -= (a.mass[j] * (pri + prj + Pi)) * grad;
+        // A solid's own pairs carry their pressure in the total stress (solid_operators.h).
+        const bool solidPair = mi.solidPairs && a.material[j] == a.material[i];
+        const float pressureTerm = solidPair ? 0.0f : pri + a.pressure[j] / (rhoj * rhoj);
+        acc -= (a.mass[j] * (pressureTerm + Pi)) * grad;
         const float nu = mi.kinematicViscosity + mj.kinematicViscosity;
         if (nu > 0.0f)
             acc += (a.mass[j] / rhoj * nu * dot(xij, grad) / (r2 + 0.01f * h * h)) * vij;

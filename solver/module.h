@@ -6,7 +6,8 @@
 //
 // The step (solver/simulation.cpp), kick-drift-kick:
 //   v += dt/2 a;  x += dt v;  sort + neighbour grid;
-//   computeState   (densities, pressures, mixture properties, velocity gradients)
+//   computeKinematics (velocity gradients, which the densities may need)
+//   computeState   (densities, pressures, mixture properties, stresses)
 //   addForces      (the first module, WCSPH, writes a; the others add to it)
 //   v += dt/2 a;
 //   endStep        (stress, phase and heat updates at the new state)
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "kernels/sph_kernel.h"
+#include "kernels/tensor.h"
 #include "kernels/wcsph.h"
 #include "solver/particle_store.h"
 
@@ -29,6 +31,9 @@ struct StepContext {
     Vec3 gravity;
     double time;  // at the end of the step being taken
     float dt;
+    /// Set by the stress module in computeKinematics: (grad u)_i of solid particles, whose
+    /// continuity equation takes its trace (kernels/solid_operators.h); null without solids.
+    const Mat3* solidVelocityGradient = nullptr;
 };
 
 class Module {
@@ -36,6 +41,7 @@ public:
     virtual ~Module() = default;
     virtual std::string name() const = 0;
     virtual std::vector<FieldSpec> fields() const { return {}; }
+    virtual void computeKinematics(StepContext&) {}
     virtual void computeState(StepContext&) {}
     virtual void addForces(StepContext&) {}
     virtual void endStep(StepContext&) {}

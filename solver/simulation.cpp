@@ -91,7 +91,7 @@ std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSet
     std::vector<std::unique_ptr<Module>> modules;
     modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials));
     if (StressModule::needed(s.solids))
-        modules.push_back(std::make_unique<StressModule>(s.backend, s.solids, s.particleSpacing));
+        modules.push_back(std::make_unique<StressModule>(s.backend, s.solids, s.particleSpacing, s.timeStep.cfl));
     if (std::count(s.fixed.begin(), s.fixed.end(), 1u) > 0) modules.push_back(std::make_unique<FixedModule>());
     return modules;
 }
@@ -129,6 +129,7 @@ StepContext Simulation::context(float dt) {
 }
 
 void Simulation::computeForces(StepContext& ctx) {
+    for (auto& m : modules_) m->computeKinematics(ctx);
     for (auto& m : modules_) m->computeState(ctx);
     for (auto& m : modules_) m->addForces(ctx);
 }

@@ -1,15 +1,16 @@
 #include "solver/stress_module.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "solver/launch.h"
 
 namespace mmsim {
 
-StressModule::StressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing)
-    : solids_(backend, 0), gradient_(backend, 0), artificial_(backend, 0), spacing_(particleSpacing) {
+StressModule::StressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing, float cfl)
+    : solids_(backend, 0), rows_(backend, 0), gradient_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0),
+      spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
-    for (const SolidMaterial& m : solids) maxArtificialStress_ = std::max(maxArtificialStress_, m.artificialStress);
 }
 
 bool StressModule::needed(const std::vector<SolidMaterial>& solids) {
@@ -21,27 +22,35 @@ std::vector<FieldSpec> StressModule::fields() const {
              "deviatoric stress s of solids, components xx, yy, zz, xy, yz, xz (zero in fluids)"}};
 }
 
-void StressModule::computeState(StepContext& ctx) {
+void StressModule::computeKinematics(StepContext& ctx) {
     ParticleStore& p = ctx.particles;
     const int n = p.size();
     if (gradient_.size() < std::size_t(n)) {
-        gradient_.resize(std::size_t(p.capacity()));
-        artificial_.resize(std::size_t(p.capacity()));
+        const std::size_t capacity = std::size_t(p.capacity());
+        rows_.resize(capacity);
+        gradient_.resize(capacity);
+        artificial_.resize(capacity);
+        waveRate_.resize(capacity);
     }
-    VelocityGradientArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
-                           p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
-                           ctx.grid, ctx.kernel, gradient_.data()};
-    parallelFor(ctx.backend, "solid_velocity_gradient", n, MM_DEVICE_LAMBDA(int i) { computeVelocityGradient(i, g); });
+    SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
+                        p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
+                        ctx.grid, ctx.kernel, rows_.data(), gradient_.data(), waveRate_.data()};
+    parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
+    ctx.solidVelocityGradient = gradient_.data();
+}
 
-    StressUpdateArgs u{g.material, solids_.data(), p.get<float>(field::pressure), gradient_.data(),
-                       p.get<SymTensor>(field::stress), ctx.dt};
+void StressModule::computeState(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    const int n = p.size();
+    StressUpdateArgs u{p.get<uint32_t>(field::material), solids_.data(), p.get<float>(field::pressure),
+                       gradient_.data(), p.get<SymTensor>(field::stress), ctx.dt};
     parallelFor(ctx.backend, "solid_stress_update", n, MM_DEVICE_LAMBDA(int i) { updateDeviatoricStress(i, u); });
 
     const SolidMaterial* solids = solids_.data();
-    const uint32_t* material = g.material;
+    const uint32_t* material = u.material;
     const SymTensor* stress = u.stress;
     const float* pressure = u.pressure;
-    const float* density = g.density;
+    const float* density = p.get<float>(field::density);
     SymTensor* artificial = artificial_.data();
     parallelFor(ctx.backend, "solid_artificial_stress", n, MM_DEVICE_LAMBDA(int i) {
         const SolidMaterial m = solids[material[i]];
@@ -52,11 +61,26 @@ void StressModule::computeState(StepContext& ctx) {
 
 void StressModule::addForces(StepContext& ctx) {
     ParticleStore& p = ctx.particles;
-    StressForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
-                      p.get<uint32_t>(field::material), solids_.data(), p.get<SymTensor>(field::stress),
-                      artificial_.data(), ctx.grid, ctx.kernel, 1.0f / cubicW(ctx.kernel, spacing_),
-                      p.get<Vec3>(field::acceleration)};
-    parallelFor(ctx.backend, "solid_stress_force", p.size(), MM_DEVICE_LAMBDA(int i) { addStressDivergence(i, f); });
+    const int n = p.size();
+    SolidOperatorRows* rows = rows_.data();
+    const SymTensor* stress = p.get<SymTensor>(field::stress);
+    const float* pressure = p.get<float>(field::pressure);
+    const uint32_t* material = p.get<uint32_t>(field::material);
+    const SolidMaterial* solids = solids_.data();
+    parallelFor(ctx.backend, "solid_stress_rows", n, MM_DEVICE_LAMBDA(int i) {
+        multiplyStressIntoRows(i, rows, stress, pressure, material, solids);
+    });
+    SolidForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
+                     material, solids, rows, artificial_.data(), ctx.grid, ctx.kernel,
+                     1.0f / cubicW(ctx.kernel, spacing_), p.get<Vec3>(field::acceleration)};
+    parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
+}
+
+float StressModule::maxTimeStep(const StepContext& ctx) const {
+    if (waveRate_.size() < std::size_t(ctx.particles.size())) return std::numeric_limits<float>::infinity();
+    const float rate = reduceMax(ctx.backend, waveRate_.data(), ctx.particles.size());
+    if (!(rate > 0.0f)) return std::numeric_limits<float>::infinity();
+    return cfl_ * kSolidWaveStepFactor / rate;
 }
 
 }  // namespace mmsim

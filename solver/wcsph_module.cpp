@@ -18,7 +18,8 @@ void WcsphModule::computeState(StepContext& ctx) {
     if (newRate_.size() < std::size_t(n)) newRate_.resize(std::size_t(p.capacity()));
     DensityRateArgs rate{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                          p.get<float>(field::density), p.get<uint32_t>(field::material), materials_.data(),
-                         ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, newRate_.data()};
+                         ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.solidVelocityGradient,
+                         newRate_.data()};
     parallelFor(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
 
     float* density = p.get<float>(field::density);

@@ -15,16 +15,18 @@
 using namespace mmsim;
 
 TEST_CASE("cantilever beam oscillates at its first-mode frequency within 5 %", "[validation][solid]") {
-    const double L = 0.2, h = 0.02, E = 2e6, nu = 0.3, rho = 1000.0, dx = h / 6.0;
+    const int across = 8;
+    const double L = 0.2, h = 0.02, E = 2e6, nu = 0.3, rho = 1000.0, dx = h / across;
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "cantilever",
-      "simulation": {"particle_spacing": 0.0033333333, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "simulation": {"fps": 100, "frames": 1, "gravity": [0, 0, 0]},
       "materials": {"beam": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e6, "poisson_ratio": 0.3}},
       "sources": [
-        {"shape": "box", "min": [-0.03333333, 0, 0], "max": [0, 0.02, 0.02], "material": "beam", "fixed": true},
+        {"shape": "box", "min": [-0.03, 0, 0], "max": [0, 0.02, 0.02], "material": "beam", "fixed": true},
         {"shape": "box", "min": [0, 0, 0], "max": [0.2, 0.02, 0.02], "material": "beam"}
       ]
     })");
+    j["simulation"]["particle_spacing"] = dx;
     const Scene scene = parseScene(j);
     SimulationSetup setup = buildSetup(scene, Backend::Cpu);
 
@@ -61,16 +63,15 @@ TEST_CASE("cantilever beam oscillates at its first-mode frequency within 5 %", "
         return sum / double(tip.size());
     };
     const double rest = tipDeflection();
-    // Sample the tip and find the upward zero crossing that ends the first period.
+    // Sample the tip and find its first return through rest, half a period after the start
+    // (released at rest position with the mode's velocity).
     double tPrev = 0.0, yPrev = 0.0, measured = 0.0, peak = 0.0;
-    bool wentDown = false;
-    for (int s = 1; s <= 260 && measured == 0.0; ++s) {
+    for (int s = 1; s <= 140 && measured == 0.0; ++s) {
         const double t = s * period / 200.0;
         sim.advanceTo(t);
         const double y = tipDeflection() - rest;
         peak = std::max(peak, y);
-        if (yPrev > 0.0 && y <= 0.0) wentDown = true;
-        if (wentDown && yPrev < 0.0 && y >= 0.0) measured = tPrev + (t - tPrev) * (-yPrev) / (y - yPrev);
+        if (yPrev > 0.0 && y <= 0.0) measured = 2.0 * (tPrev + (t - tPrev) * yPrev / (yPrev - y));
         tPrev = t;
         yPrev = y;
     }

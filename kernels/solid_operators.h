@@ -1,0 +1,249 @@
+#pragma once
+// Differential operators of solids: a quadratic moving-least-squares (MLS) fit for the velocity
+// gradient, and the force of the total stress as its exact adjoint.
+//
+// Why not the paper's spiky gradient with a first-order (Bonet & Lok 1999) correction: at a free
+// surface a one-sided neighbourhood differentiates the bending field u_x = -kappa x y as if it
+// were read from inside the surface, so a first-order scheme bends like a beam half a spacing
+// thinner than its particles (+17 % period at 6 particles across); at edges and corners, where
+// the correction matrix is near singular, an uncorrected gradient reads rigid spin as strain,
+// and a spinning cube tears (tests/rotating_cube_test.cpp, where every variant is measured).
+// A quadratic fit is exact for the bending field and for rigid motion everywhere.
+//
+// The fit, for particle i and its neighbours j of the same material, d = (x_j - x_i) / h:
+//   P(d) = (dx, dy, dz, dx^2, dy^2, dz^2, dx dy, dy dz, dx dz),
+//   A_i = sum_j V_j W_ij P P^T / S_i,  S_i = sum_j V_j W_ij,  plus a ridge on the quadratic diagonal,
+//   w_ij = V_j W_ij B_i P(d_ij),  B_i = [A_i^-1]_{rows 0..2} / (S_i h),
+//   (grad u)_i = sum_j (u_j - u_i) (x) w_ij.
+// The cubic spline weighs the fit. The continuity equation of a solid takes the trace of this
+// gradient. The force follows from the stress power sum_i V_i sigma_i : (grad u)_i: its
+// derivative by u_k is
+//   a_i = (1 / rho_i) sum_j V_j W_ij [sigma_i B_i P(d_ij) - sigma_j B_j P(d_ji)],
+// for the total stress sigma = s - p I, so that the discrete elastic energy is conserved and
+// the pair forces are equal and opposite (linear momentum exact).
+#include <cstdint>
+
+#include "kernels/elastoplastic.h"
+#include "kernels/neighbour_grid.h"
+#include "kernels/sph_kernel.h"
+#include "kernels/tensor.h"
+
+namespace mmsim {
+
+/// B_i: the three rows of the inverse moment matrix that give the linear coefficients, scaled
+/// by 1 / (S_i h). All zero for a particle without a usable neighbourhood (no gradient, and no
+/// stress force from it).
+struct SolidOperatorRows {
+    float r[3][9];
+};
+
+/// Ridge added to the quadratic diagonal of the normalised moment matrix: it keeps the fit
+/// determined where a neighbourhood holds too few distinct points for nine terms (an edge, a
+/// corner, a thin sheet) and is too small to bias a full one (A's quadratic diagonal is near 1).
+constexpr float kSolidOperatorRidge = 1e-3f;
+
+/// The elastic time-step bound dt <= cfl kSolidWaveStepFactor / max_i (c_P sum_j |w_ij|).
+/// The fastest elastic mode of the discrete operators is at most omega = c_P max_i sum_j |w_ij|
+/// (a row-sum bound on the gradient and its adjoint), and leapfrog is stable for omega dt <= 2;
+/// at the default cfl 0.4 the factor 4 takes 0.8 of that. (Measured in the rotating cube,
+/// tests/rotating_cube_test.cpp: stable at the full limit; the step that the sound speed alone
+/// gives, about 1.5 times the limit there, explodes after three turns.)
+constexpr float kSolidWaveStepFactor = 4.0f;
+
+MM_INLINE void quadraticBasis(Vec3 d, float P[9]) {
+    P[0] = d.x, P[1] = d.y, P[2] = d.z;
+    P[3] = d.x * d.x, P[4] = d.y * d.y, P[5] = d.z * d.z;
+    P[6] = d.x * d.y, P[7] = d.y * d.z, P[8] = d.x * d.z;
+}
+
+/// B P(d): the (unweighted) gradient weight of a neighbour at scaled offset d.
+MM_INLINE Vec3 operatorWeight(const SolidOperatorRows& B, Vec3 d) {
+    float P[9];
+    quadraticBasis(d, P);
+    float w[3];
+    for (int k = 0; k < 3; ++k) {
+        float s = 0.0f;
+        for (int c = 0; c < 9; ++c) s += B.r[k][c] * P[c];
+        w[k] = s;
+    }
+    return Vec3{w[0], w[1], w[2]};
+}
+
+/// Cholesky factorisation in place of a symmetric n x n matrix stored by rows in a[n * n];
+/// false when a pivot falls below tol times its diagonal entry (a singular fit).
+MM_INLINE bool choleskyInPlace(double* a, int n, double tol) {
+    for (int k = 0; k < n; ++k) {
+        double d = a[k * n + k];
+        for (int m = 0; m < k; ++m) d -= a[k * n + m] * a[k * n + m];
+        if (!(d > tol * a[k * n + k])) return false;
+        const double l = sqrt(d);
+        a[k * n + k] = l;
+        for (int r = k + 1; r < n; ++r) {
+            double s = a[r * n + k];
+            for (int m = 0; m < k; ++m) s -= a[r * n + m] * a[k * n + m];
+            a[r * n + k] = s / l;
+        }
+    }
+    return true;
+}
+
+/// Solves L L^T x = b for the factor of choleskyInPlace; b is overwritten with x.
+MM_INLINE void choleskySolve(const double* l, int n, double* b) {
+    for (int r = 0; r < n; ++r) {
+        double s = b[r];
+        for (int m = 0; m < r; ++m) s -= l[r * n + m] * b[m];
+        b[r] = s / l[r * n + r];
+    }
+    for (int r = n - 1; r >= 0; --r) {
+        double s = b[r];
+        for (int m = r + 1; m < n; ++m) s -= l[m * n + r] * b[m];
+        b[r] = s / l[r * n + r];
+    }
+}
+
+struct SolidOperatorArgs {
+    const Vec3* position;
+    const Vec3* velocity;
+    const float* mass;
+    const float* density;
+    const uint32_t* material;
+    const SolidMaterial* solids;
+    GridView grid;
+    KernelParams kernel;
+    SolidOperatorRows* rows;  // out: B_i
+    Mat3* gradient;           // out: (grad u)_ab = du_a / dx_b
+    float* waveRate;          // out: c_P sum_j |w_ij| (1/s), for the time-step bound
+};
+
+/// The fit's rows B_i, the velocity gradient and c_P sum_j |w_ij| of particle i: the operator's
+/// gain times the wave speed bounds the fastest elastic frequency the particle takes part in. Where the nine-term
+/// fit is singular (fewer than about nine distinct neighbours) the linear fit is used (the
+/// corrected gradient of Bonet & Lok); where that is singular too (fewer than three
+/// non-coplanar neighbours) the particle gets no operator.
+MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
+    SolidOperatorRows B{};
+    const uint32_t mi = a.material[i];
+    if (a.solids[mi].model == 0) {
+        a.rows[i] = B;
+        a.gradient[i] = zeroMat3();
+        a.waveRate[i] = 0.0f;
+        return;
+    }
+    const Vec3 xi = a.position[i], vi = a.velocity[i];
+    const float h = 0.5f * a.kernel.H, invh = 1.0f / h;
+    const float H2 = a.kernel.H * a.kernel.H;
+    float A[45] = {};  // lower triangle by rows
+    float S = 0.0f;
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || a.material[j] != mi) return;
+        const float vw = a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2));
+        float P[9];
+        quadraticBasis((-invh) * xij, P);
+        int k = 0;
+        for (int r = 0; r < 9; ++r)
+            for (int c = 0; c <= r; ++c) A[k++] += vw * P[r] * P[c];
+        S += vw;
+    });
+    if (S > 0.0f) {
+        double M[81];
+        for (int r = 0, k = 0; r < 9; ++r)
+            for (int c = 0; c <= r; ++c, ++k) M[r * 9 + c] = M[c * 9 + r] = double(A[k]) / double(S);
+        for (int q = 3; q < 9; ++q) M[q * 9 + q] += double(kSolidOperatorRidge);
+        int n = 9;
+        if (!choleskyInPlace(M, 9, 1e-7)) {
+            n = 3;
+            for (int r = 0, k = 0; r < 9; ++r)
+                for (int c = 0; c <= r; ++c, ++k)
+                    if (r < 3) M[r * 3 + c] = M[c * 3 + r] = double(A[k]) / double(S);
+            if (!choleskyInPlace(M, 3, 1e-4)) n = 0;
+        }
+        for (int row = 0; row < 3 && n > 0; ++row) {
+            double e[9] = {};
+            e[row] = 1.0;
+            choleskySolve(M, n, e);  // row `row` of the inverse (A is symmetric)
+            for (int c = 0; c < n; ++c) B.r[row][c] = float(e[c] / (double(S) * double(h)));
+        }
+    }
+    Mat3 G = zeroMat3();
+    float norm = 0.0f;
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || a.material[j] != mi) return;
+        const float vw = a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2));
+        const Vec3 w = vw * operatorWeight(B, (-invh) * xij);
+        addOuter(G, a.velocity[j] - vi, w, 1.0f);
+        norm += length(w);
+    });
+    a.rows[i] = B;
+    a.gradient[i] = G;
+    a.waveRate[i] = a.solids[mi].waveSpeed * norm;
+}
+
+/// T_i = sigma_i B_i in place of B_i, for the total stress sigma = s - p I: what the force
+/// needs of each particle, computed once rather than per pair.
+MM_INLINE void multiplyStressIntoRows(int i, SolidOperatorRows* rows, const SymTensor* stress, const float* pressure,
+                                      const uint32_t* material, const SolidMaterial* solids) {
+    if (solids[material[i]].model == 0) return;
+    const SymTensor s = stress[i];
+    const float p = pressure[i];
+    const Mat3 sigma = toMat3(SymTensor{s.xx - p, s.yy - p, s.zz - p, s.xy, s.yz, s.xz});
+    const SolidOperatorRows B = rows[i];
+    SolidOperatorRows T;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 9; ++c)
+            T.r[r][c] = sigma.m[r][0] * B.r[0][c] + sigma.m[r][1] * B.r[1][c] + sigma.m[r][2] * B.r[2][c];
+    rows[i] = T;
+}
+
+struct SolidForceArgs {
+    const Vec3* position;
+    const float* mass;
+    const float* density;
+    const uint32_t* material;
+    const SolidMaterial* solids;
+    const SolidOperatorRows* stressRows;  // T_i = sigma_i B_i (multiplyStressIntoRows)
+    const SymTensor* artificial;          // R of each particle (kernels/elastoplastic.h)
+    GridView grid;
+    KernelParams kernel;
+    float spacingKernel;  // 1 / W(particle spacing), for f_ij = W(r) / W(dp)
+    Vec3* acceleration;   // in/out: the solid's internal force is added
+};
+
+/// a_i += (1 / rho_i) sum_j V_j W_ij [T_i P(d_ij) - T_j P(d_ji)]
+///        + sum_j m_j max(f_ij^4 - 1, 0) (R_i + R_j) . grad W_ij
+/// over neighbours of the same material: the adjoint of the gradient above for the total
+/// stress (the WCSPH pass leaves these pairs' pressure to this one; P(d_ji) is P(d_ij) with its
+/// linear terms negated), and the artificial stress of Gray et al. 2001 against clumping under
+/// tension. Gray et al. weigh it by f^4 = (W(r) / W(dp))^4, which is 1 for a pair at the rest
+/// spacing: on an undisturbed lattice it then acts as a second, softer stress, and a bent beam
+/// runs slow by a few per cent. Weighed by f^4 - 1 for pairs closer than the spacing (f > 1)
+/// and 0 otherwise, it repels a pair that closes in as strongly, and leaves the lattice alone.
+MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
+    const uint32_t mi = a.material[i];
+    if (a.solids[mi].model == 0) return;
+    const Vec3 xi = a.position[i];
+    const float invh = 2.0f * a.kernel.invH;
+    const SymTensor Ri = a.artificial[i];
+    const SolidOperatorRows Ti = a.stressRows[i];
+    Vec3 stressForce{0.0f, 0.0f, 0.0f}, acc{0.0f, 0.0f, 0.0f};
+    forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || a.material[j] != mi) return;
+        const float r = sqrtf(r2);
+        const float W = cubicW(a.kernel, r);
+        const SolidOperatorRows& Tj = a.stressRows[j];
+        float P[9];
+        quadraticBasis((-invh) * xij, P);  // d = (x_j - x_i) / h
+        float f[3];
+        for (int k = 0; k < 3; ++k) {
+            float sum = 0.0f;
+            for (int c = 0; c < 3; ++c) sum += (Ti.r[k][c] + Tj.r[k][c]) * P[c];
+            for (int c = 3; c < 9; ++c) sum += (Ti.r[k][c] - Tj.r[k][c]) * P[c];
+            f[k] = sum;
+        }
+        stressForce += (a.mass[j] / a.density[j] * W) * Vec3{f[0], f[1], f[2]};
+        const float q = W * a.spacingKernel, q4 = q * q * q * q;
+        if (q4 > 1.0f) acc += (a.mass[j] * (q4 - 1.0f)) * mul(Ri + a.artificial[j], cubicGradW(a.kernel, xij, r));
+    });
+    a.acceleration[i] += (1.0f / a.density[i]) * stressForce + acc;
+}
+
+}  // namespace mmsim
