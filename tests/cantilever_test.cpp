@@ -3,10 +3,11 @@
 // its first bending mode. Its period must match Euler-Bernoulli theory,
 //   omega_1 = (1.8751 / L)^2 sqrt(E I / (rho A)),  I / A = h^2 / 12,
 // within 5 %: shear and rotary inertia lower the true frequency of a beam this slender by
-// about 1 %, the clamp's compliance a little more; the rest is the method's error. The present
-// agreement (4.1 % short at 6 particles across) is a cancellation of two errors of the free
-// surfaces, measured in rotating_cube_test.cpp: the strain they under-read (the axial mode of
-// this beam runs 14 % slow) against the spin read as strain at the four edges.
+// about 1 %, the clamp's compliance a little more; the rest is the method's error. Measured:
+// 3.9 % long at 8 particles across (the first half period, 0.1438 s against 0.1384 s). The
+// operators this takes, and what others gave, are tabled in rotating_cube_test.cpp. With Gray's
+// weighing of the artificial stress (f^4 for every pair, not f^4 - 1 for close ones only) the
+// same beam runs 6.0 % long, and 7.7 % at 6 particles across.
 #include <catch2/catch.hpp>
 #include <cmath>
 
