@@ -18,10 +18,11 @@
 //   first-order fit, variational (force = adjoint)    +34, +17, +11 % corners 0.85 of their
 //                                                     at 4, 6, 8      radius, sqrt J2 +39 %
 //   quadratic fit, variational, ridge 1e-3            +7.6 %          explodes at CFL 0.4
-//   ... with the time step bound by the fit's         +6.0 % at 8     passes
-//       weights (solid_operators.h)                   across
-//   ... and the artificial stress's constant part     see the          passes (below)
-//       at the rest spacing removed                   cantilever
+//   ... with the time step bound by the fit's         +7.7 %; +6.0 %  passes
+//       weights (solid_operators.h)                   at 8 across
+//   ... and the artificial stress only on pairs       +3.9 % at 8     passes: corners 0.39
+//       closer than the spacing (the present scheme)  across          spacings off, 2.2
+//                                                                     without the Jaumann term
 //
 // The first-order schemes read the bending field u_x = -kappa x y at a free surface from a
 // one-sided neighbourhood as if from inside it, and bend like a beam half a spacing thinner;
