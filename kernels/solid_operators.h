@@ -24,6 +24,7 @@
 #include <cstdint>
 
 #include "kernels/elastoplastic.h"
+#include "kernels/granular_operators.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
 #include "kernels/tensor.h"
@@ -70,12 +71,12 @@ MM_INLINE Vec3 operatorWeight(const SolidOperatorRows& B, Vec3 d) {
 }
 
 /// Cholesky factorisation in place of a symmetric n x n matrix stored by rows in a[n * n];
-/// false when a pivot falls below tol times its diagonal entry (a singular fit).
-MM_INLINE bool choleskyInPlace(double* a, int n, double tol) {
+/// false when a squared pivot falls below minPivot (a fit without spread in some direction).
+MM_INLINE bool choleskyInPlace(double* a, int n, double minPivot) {
     for (int k = 0; k < n; ++k) {
         double d = a[k * n + k];
         for (int m = 0; m < k; ++m) d -= a[k * n + m] * a[k * n + m];
-        if (!(d > tol * a[k * n + k])) return false;
+        if (!(d > minPivot)) return false;
         const double l = sqrt(d);
         a[k * n + k] = l;
         for (int r = k + 1; r < n; ++r) {
@@ -129,6 +130,12 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         a.waveRate[i] = 0.0f;
         return;
     }
+    if (!a.solids[mi].quadraticFit) {
+        a.rows[i] = B;
+        a.gradient[i] = sphVelocityGradient(i, a.position, a.velocity, a.mass, a.density, a.material, a.grid, a.kernel);
+        a.waveRate[i] = 0.0f;  // the sound speed's step holds for SPH sums
+        return;
+    }
     const Vec3 xi = a.position[i], vi = a.velocity[i];
     const float h = 0.5f * a.kernel.H, invh = 1.0f / h;
     const float H2 = a.kernel.H * a.kernel.H;
@@ -150,12 +157,16 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             for (int c = 0; c <= r; ++c, ++k) M[r * 9 + c] = M[c * 9 + r] = double(A[k]) / double(S);
         for (int q = 3; q < 9; ++q) M[q * 9 + q] += double(kSolidOperatorRidge);
         int n = 9;
-        if (!choleskyInPlace(M, 9, 1e-7)) {
+        // The normalised moments of a full neighbourhood are near 1 and the ridge keeps every
+        // quadratic pivot above 1e-3, so a pivot below half of that is a direction without spread
+        // (a sheet one particle thick), where the fit's weights would have no bound.
+        const double minPivot = 0.5 * double(kSolidOperatorRidge);
+        if (!choleskyInPlace(M, 9, minPivot)) {
             n = 3;
             for (int r = 0, k = 0; r < 9; ++r)
                 for (int c = 0; c <= r; ++c, ++k)
                     if (r < 3) M[r * 3 + c] = M[c * 3 + r] = double(A[k]) / double(S);
-            if (!choleskyInPlace(M, 3, 1e-4)) n = 0;
+            if (!choleskyInPlace(M, 3, minPivot)) n = 0;
         }
         for (int row = 0; row < 3 && n > 0; ++row) {
             double e[9] = {};
@@ -182,7 +193,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
 /// needs of each particle, computed once rather than per pair.
 MM_INLINE void multiplyStressIntoRows(int i, SolidOperatorRows* rows, const SymTensor* stress, const float* pressure,
                                       const uint32_t* material, const SolidMaterial* solids) {
-    if (solids[material[i]].model == 0) return;
+    if (!solids[material[i]].quadraticFit) return;
     const SymTensor s = stress[i];
     const float p = pressure[i];
     const Mat3 sigma = toMat3(SymTensor{s.xx - p, s.yy - p, s.zz - p, s.xy, s.yz, s.xz});
@@ -201,6 +212,7 @@ struct SolidForceArgs {
     const uint32_t* material;
     const SolidMaterial* solids;
     const SolidOperatorRows* stressRows;  // T_i = sigma_i B_i (multiplyStressIntoRows)
+    const SymTensor* stress;              // deviatoric s, for the SPH sums of granular matter
     const SymTensor* artificial;          // R of each particle (kernels/elastoplastic.h)
     GridView grid;
     KernelParams kernel;
@@ -220,6 +232,11 @@ struct SolidForceArgs {
 MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     const uint32_t mi = a.material[i];
     if (a.solids[mi].model == 0) return;
+    if (!a.solids[mi].quadraticFit) {
+        a.acceleration[i] += sphStressDivergence(i, a.position, a.mass, a.density, a.material, a.stress,
+                                                 a.artificial, a.grid, a.kernel, a.spacingKernel);
+        return;
+    }
     const Vec3 xi = a.position[i];
     const float invh = 2.0f * a.kernel.invH;
     const SymTensor Ri = a.artificial[i];

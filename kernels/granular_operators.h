@@ -1,0 +1,73 @@
+#pragma once
+// Differential operators of granular matter: SPH sums, as in the paper (equation 26) and Bui et
+// al. 2008. A flowing sand breaks into thin sheets and single grains, where a quadratic fit
+// (kernels/solid_operators.h) has too few neighbours in some direction and its weights grow
+// without bound (a sand column with the fit explodes within 0.14 s of its release); the yield
+// cone bounds a granular stress, so the spin an edge reads as strain does not build up.
+// Pressure and continuity stay with the WCSPH pass for these pairs.
+#include <cstdint>
+
+#include "kernels/elastoplastic.h"
+#include "kernels/neighbour_grid.h"
+#include "kernels/sph_kernel.h"
+#include "kernels/tensor.h"
+
+namespace mmsim {
+
+/// (grad u)_i = [sum_j V_j (u_j - u_i) (x) grad W_ij] L_i, with the spiky gradient (26) over
+/// neighbours of the same material, and L_i = [sum_j V_j (x_j - x_i) (x) grad W_ij]^-1 the
+/// first-order correction (Bonet & Lok 1999), so that a linear velocity field is differentiated
+/// exactly even where the neighbourhood is cut by a free surface. Where the correction matrix
+/// is near singular (a particle with few neighbours, or neighbours all in one plane: det below
+/// 0.1 or an inverse entry beyond 4) the uncorrected sum is used.
+MM_INLINE Mat3 sphVelocityGradient(int i, const Vec3* position, const Vec3* velocity, const float* mass,
+                                   const float* density, const uint32_t* material, const GridView& grid,
+                                   const KernelParams& kernel) {
+    const uint32_t mi = material[i];
+    const Vec3 xi = position[i], vi = velocity[i];
+    Mat3 G = zeroMat3(), M = zeroMat3();
+    forEachNeighbour(grid, position, xi, kernel.H * kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || material[j] != mi) return;
+        const Vec3 grad = spikyGradW(kernel, xij, sqrtf(r2));
+        const float Vj = mass[j] / density[j];
+        addOuter(G, velocity[j] - vi, grad, Vj);
+        addOuter(M, -1.0f * xij, grad, Vj);
+    });
+    const float d = det(M);
+    if (d > 0.1f) {
+        const Mat3 Minv = inverse(M, d);
+        float largest = 0.0f;
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) largest = fmaxf(largest, fabsf(Minv.m[r][c]));
+        if (largest < 4.0f) return mul(G, Minv);
+    }
+    return G;
+}
+
+/// sum_j m_j (s_i / rho_i^2 + s_j / rho_j^2 + f_ij^4 (R_i + R_j)) . grad W_ij over neighbours
+/// of the same material: the div s / rho of (2) in the symmetric form that conserves momentum,
+/// plus the artificial stress (Gray et al. 2001) whose f^4 = (W(r) / W(dp))^4 repels pairs
+/// pulled closer than the spacing, against clumping under tension.
+MM_INLINE Vec3 sphStressDivergence(int i, const Vec3* position, const float* mass, const float* density,
+                                   const uint32_t* material, const SymTensor* stress, const SymTensor* artificial,
+                                   const GridView& grid, const KernelParams& kernel, float spacingKernel) {
+    const uint32_t mi = material[i];
+    const Vec3 xi = position[i];
+    const float rhoi = density[i];
+    const SymTensor si = (1.0f / (rhoi * rhoi)) * stress[i];
+    const SymTensor Ri = artificial[i];
+    Vec3 acc{0.0f, 0.0f, 0.0f};
+    forEachNeighbour(grid, position, xi, kernel.H * kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || material[j] != mi) return;
+        const float r = sqrtf(r2);
+        const float rhoj = density[j];
+        SymTensor t = si + (1.0f / (rhoj * rhoj)) * stress[j];
+        const float f = cubicW(kernel, r) * spacingKernel;
+        const float f2 = f * f;
+        t = t + (f2 * f2) * (Ri + artificial[j]);
+        acc += mass[j] * mul(t, cubicGradW(kernel, xij, r));
+    });
+    return acc;
+}
+
+}  // namespace mmsim
