@@ -58,6 +58,11 @@ MaterialConfig readMaterial(const std::string& name, const json& j, const std::s
         m.youngsModulus = r.number("youngs_modulus", Range::positive());
         m.poissonRatio = r.number("poisson_ratio", Range::open(-1.0, 0.5));
         m.artificialStress = r.number("artificial_stress", 0.3, Range::closed(0.0, 1.0));
+        // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
+        if (m.kind == "granular")
+            m.stressOperators = r.choice("stress_operators", "sph", {"sph"});
+        else
+            m.stressOperators = r.choice("stress_operators", "sph", {"sph", "quadratic_fit"});
         if (m.kind == "plastic") {
             m.cohesion = r.number("cohesion", Range::positive());
             m.frictionAngle = r.number("friction_angle", 0.0, Range{0.0, 90.0, false, true});

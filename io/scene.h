@@ -38,6 +38,7 @@ struct MaterialConfig {
     bool returnMapping = false;    // granular: stress scaling onto the cone
     bool tensionCracking = false;  // granular: no tension beyond the cone's apex
     double artificialStress = 0.0; // epsilon of Monaghan's artificial stress
+    std::string stressOperators = "sph";  // "sph" sums or "quadratic_fit" (kernels/solid_operators.h)
 };
 
 struct SourceConfig {

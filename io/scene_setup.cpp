@@ -230,8 +230,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             solid.cohesion = dp.gammaC;
             solid.returnMapping = m.returnMapping ? 1 : 0;
             solid.artificialStress = float(m.artificialStress);
-            // Bodies take the quadratic fit; sand, which breaks into sheets and grains, SPH sums.
-            solid.quadraticFit = m.kind == "granular" ? 0 : 1;
+            solid.quadraticFit = m.stressOperators == "quadratic_fit" ? 1 : 0;
             f.solidPairs = solid.quadraticFit;
             // Solids may carry tension, except granular matter beyond its cone's apex (tension
             // cracking: p >= -gamma_c / (3 alpha), so p >= 0 for cohesionless sand).

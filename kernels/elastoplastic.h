@@ -3,8 +3,8 @@
 // the Jaumann term (5, 8), the Drucker-Prager plastic multiplier (6), return mapping for
 // granular material (Bui et al. 2008), and artificial stress against the tensile instability
 // (Monaghan 2000; Gray, Monaghan & Swift 2001). The velocity gradient these read and the force
-// of the stress in the momentum equation (2) are in kernels/solid_operators.h (bodies) and
-// kernels/granular_operators.h (sand).
+// of the stress in the momentum equation (2) are in kernels/solid_operators.h (quadratic fit) and
+// kernels/sph_stress_operators.h (SPH sums).
 #include <cmath>
 #include <cstdint>
 
@@ -24,8 +24,8 @@ struct SolidMaterial {
     int jaumann;           // 1: objective (Jaumann) rate; 0 only to show what it prevents
     float artificialStress;  // epsilon of the artificial stress; 0 turns it off
     float waveSpeed;       // P wave sqrt(c0^2 + 4 G / (3 rho0)), for the time-step bound (m/s)
-    int quadraticFit;      // 1: operators of kernels/solid_operators.h (elastic, plastic bodies);
-                           // 0: SPH sums of kernels/granular_operators.h (granular matter)
+    int quadraticFit;      // 1: the quadratic fit of kernels/solid_operators.h (stress_operators
+                           // "quadratic_fit"); 0: the SPH sums of kernels/sph_stress_operators.h
 };
 
 /// Drucker-Prager constants in 3D from friction angle phi, dilatancy psi (radians) and cohesion

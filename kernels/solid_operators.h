@@ -2,6 +2,11 @@
 // Differential operators of solids: a quadratic moving-least-squares (MLS) fit for the velocity
 // gradient, and the force of the total stress as its exact adjoint.
 //
+// A material's stress_operators = "quadratic_fit" (elastic and plastic bodies); "sph" takes the
+// paper's sums (kernels/sph_stress_operators.h), and both are dispatched from here.
+// Not yet: contact with walls. The fit's traction of the pressure at a body's wall side is not
+// balanced by the walls' SPH push (kernels/wcsph.h), and a dropped jelly sinks through the floor.
+//
 // Why not the paper's spiky gradient with a first-order (Bonet & Lok 1999) correction: at a free
 // surface a one-sided neighbourhood differentiates the bending field u_x = -kappa x y as if it
 // were read from inside the surface, so a first-order scheme bends like a beam half a spacing
@@ -24,7 +29,7 @@
 #include <cstdint>
 
 #include "kernels/elastoplastic.h"
-#include "kernels/granular_operators.h"
+#include "kernels/sph_stress_operators.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
 #include "kernels/tensor.h"

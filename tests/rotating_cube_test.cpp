@@ -57,7 +57,8 @@ SpinRecord spinCube(bool jaumann, double omega, int turns) {
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "rotating_cube",
       "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
-      "materials": {"cube": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3}},
+      "materials": {"cube": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3,
+                            "stress_operators": "quadratic_fit"}},
       "sources": [{"shape": "box", "min": [-0.05, -0.05, -0.05], "max": [0.05, 0.05, 0.05], "material": "cube"}]
     })");
     j["sources"][0]["angular_velocity"] = {0.0, 0.0, omega};

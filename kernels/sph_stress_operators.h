@@ -1,10 +1,11 @@
 #pragma once
-// Differential operators of granular matter: SPH sums, as in the paper (equation 26) and Bui et
-// al. 2008. A flowing sand breaks into thin sheets and single grains, where a quadratic fit
-// (kernels/solid_operators.h) has too few neighbours in some direction and its weights grow
-// without bound (a sand column with the fit explodes within 0.14 s of its release); the yield
-// cone bounds a granular stress, so the spin an edge reads as strain does not build up.
-// Pressure and continuity stay with the WCSPH pass for these pairs.
+// The paper's operators for solids (equation 26; Bui et al. 2008), the default
+// (stress_operators = "sph"): SPH sums for the velocity gradient and the divergence of the
+// deviatoric stress; pressure and continuity stay with the WCSPH pass. Granular matter takes
+// only these: flowing sand breaks into sheets and single grains, where the quadratic fit
+// (kernels/solid_operators.h) has no spread in some direction (a sand column with it exploded
+// 0.14 s after release), while the yield cone bounds a granular stress, so the spin that these
+// sums read as strain at edges does not build up there.
 #include <cstdint>
 
 #include "kernels/elastoplastic.h"
