@@ -116,9 +116,9 @@ struct SolidOperatorArgs {
     const SolidMaterial* solids;
     GridView grid;
     KernelParams kernel;
-    SolidOperatorRows* rows;  // out: B_i
+    SolidOperatorRows* rows;  // out: B_i; null when no material uses the fit
     Mat3* gradient;           // out: (grad u)_ab = du_a / dx_b
-    float* waveRate;          // out: c_P sum_j |w_ij| (1/s), for the time-step bound
+    float* waveRate;          // out: c_P sum_j |w_ij| (1/s), for the time-step bound; null with rows
 };
 
 /// The fit's rows B_i, the velocity gradient and c_P sum_j |w_ij| of particle i: the operator's
@@ -129,16 +129,14 @@ struct SolidOperatorArgs {
 MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     SolidOperatorRows B{};
     const uint32_t mi = a.material[i];
-    if (a.solids[mi].model == 0) {
-        a.rows[i] = B;
-        a.gradient[i] = zeroMat3();
-        a.waveRate[i] = 0.0f;
-        return;
-    }
-    if (!a.solids[mi].quadraticFit) {
-        a.rows[i] = B;
-        a.gradient[i] = sphVelocityGradient(i, a.position, a.velocity, a.mass, a.density, a.material, a.grid, a.kernel);
-        a.waveRate[i] = 0.0f;  // the sound speed's step holds for SPH sums
+    if (a.solids[mi].model == 0 || !a.solids[mi].quadraticFit) {
+        a.gradient[i] = a.solids[mi].model == 0 ? zeroMat3()
+                                                : sphVelocityGradient(i, a.position, a.velocity, a.mass, a.density,
+                                                                      a.material, a.grid, a.kernel);
+        if (a.rows) {
+            a.rows[i] = B;
+            a.waveRate[i] = 0.0f;  // the sound speed's step holds for SPH sums
+        }
         return;
     }
     const Vec3 xi = a.position[i], vi = a.velocity[i];

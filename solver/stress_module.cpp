@@ -8,7 +8,10 @@
 namespace mmsim {
 
 StressModule::StressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing, float cfl)
-    : solids_(backend, 0), rows_(backend, 0), gradient_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0),
+    : solids_(backend, 0),
+      anyQuadraticFit_(std::any_of(solids.begin(), solids.end(),
+                                   [](const SolidMaterial& m) { return m.model != 0 && m.quadraticFit; })),
+      rows_(backend, 0), gradient_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0),
       spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
 }
@@ -27,14 +30,17 @@ void StressModule::computeKinematics(StepContext& ctx) {
     const int n = p.size();
     if (gradient_.size() < std::size_t(n)) {
         const std::size_t capacity = std::size_t(p.capacity());
-        rows_.resize(capacity);
         gradient_.resize(capacity);
         artificial_.resize(capacity);
-        waveRate_.resize(capacity);
+        if (anyQuadraticFit_) {
+            rows_.resize(capacity);
+            waveRate_.resize(capacity);
+        }
     }
     SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
-                        ctx.grid, ctx.kernel, rows_.data(), gradient_.data(), waveRate_.data()};
+                        ctx.grid, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr, gradient_.data(),
+                        anyQuadraticFit_ ? waveRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
     ctx.solidVelocityGradient = gradient_.data();
 }
@@ -67,9 +73,10 @@ void StressModule::addForces(StepContext& ctx) {
     const float* pressure = p.get<float>(field::pressure);
     const uint32_t* material = p.get<uint32_t>(field::material);
     const SolidMaterial* solids = solids_.data();
-    parallelFor(ctx.backend, "solid_stress_rows", n, MM_DEVICE_LAMBDA(int i) {
-        multiplyStressIntoRows(i, rows, stress, pressure, material, solids);
-    });
+    if (anyQuadraticFit_)
+        parallelFor(ctx.backend, "solid_stress_rows", n, MM_DEVICE_LAMBDA(int i) {
+            multiplyStressIntoRows(i, rows, stress, pressure, material, solids);
+        });
     SolidForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
                      material, solids, rows, stress, artificial_.data(), ctx.grid, ctx.kernel,
                      1.0f / cubicW(ctx.kernel, spacing_), p.get<Vec3>(field::acceleration)};
@@ -77,7 +84,7 @@ void StressModule::addForces(StepContext& ctx) {
 }
 
 float StressModule::maxTimeStep(const StepContext& ctx) const {
-    if (waveRate_.size() < std::size_t(ctx.particles.size())) return std::numeric_limits<float>::infinity();
+    if (!anyQuadraticFit_ || waveRate_.size() < std::size_t(ctx.particles.size())) return std::numeric_limits<float>::infinity();
     const float rate = reduceMax(ctx.backend, waveRate_.data(), ctx.particles.size());
     if (!(rate > 0.0f)) return std::numeric_limits<float>::infinity();
     return cfl_ * kSolidWaveStepFactor / rate;

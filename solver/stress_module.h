@@ -33,6 +33,7 @@ public:
 
 private:
     DeviceArray<SolidMaterial> solids_;
+    bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
     // Per particle, this step only:
     DeviceArray<SolidOperatorRows> rows_;  // B_i of the fit; sigma_i B_i once the forces begin
     DeviceArray<Mat3> gradient_;

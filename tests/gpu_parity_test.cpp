@@ -8,7 +8,7 @@
 //  - After 400 steps (0.05 s of collapse) rounding has grown through the dynamics, but the flow
 //    is smooth: positions within 1 % of the particle spacing, and the front within 0.5 %.
 // The jelly (elastic and plastic solids, stress module) is held to the same bounds in free
-// fall. Through its impact on the floor, contact and plastic yield are switches: rounding flips
+// fall, and so is a spinning cube with the quadratic fit of the solids' operators. Through its impact on the floor, contact and plastic yield are switches: rounding flips
 // single particles to the other side of them, so particles then differ by up to a spacing (RMS
 // 0.1 spacing on an H100), while the bodies agree: each jelly's centre of mass within 1 % of a
 // spacing.
@@ -129,6 +129,23 @@ TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") {
     WARN("after the impact (t = " << cpu.time() << " s): RMS particle difference " << rms / dx << " spacings");
     for (int m = 0; m < 3; ++m)
         for (int k = 0; k < 3; ++k) CHECK(std::fabs(com[m][0][k] - com[m][1][k]) / count[m] < 0.01 * dx);
+}
+
+TEST_CASE("CPU and CUDA backends agree on the quadratic fit (spinning elastic cube)", "[gpu]") {
+    // The solids' second set of operators (kernels/solid_operators.h): a free cube spun at two
+    // turns a second, as in rotating_cube_test.cpp; 600 steps are about a third of a turn.
+    REQUIRE(cudaAvailable());
+    nlohmann::json j = nlohmann::json::parse(R"({
+      "name": "spinning_cube_quadratic_fit",
+      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "materials": {"cube": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3,
+                            "stress_operators": "quadratic_fit"}},
+      "sources": [{"shape": "box", "min": [-0.05, -0.05, -0.05], "max": [0.05, 0.05, 0.05], "material": "cube",
+                   "angular_velocity": [0, 0, 12.566]}]
+    })");
+    const Scene scene = parseScene(j);
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    checkParity(scene, 600, cpu, gpu);
 }
 
 TEST_CASE("the grid sampler gives the same fields on both backends", "[gpu][vdb]") {
