@@ -28,6 +28,7 @@
 // the pair forces are equal and opposite (linear momentum exact).
 #include <cstdint>
 
+#include "kernels/boundary_view.h"
 #include "kernels/elastoplastic.h"
 #include "kernels/sph_stress_operators.h"
 #include "kernels/neighbour_grid.h"
@@ -107,6 +108,17 @@ MM_INLINE void choleskySolve(const double* l, int n, double* b) {
     }
 }
 
+/// u_b - u_i of a wall particle b in particle i's fit: the wall as a free-slip mirror of the
+/// body, u_b = u_i - 2 (u_i . n) n for static walls, with n the unit normal from the walls
+/// towards i (wallNormal, the direction of -sum_b V_b grad W_ib). The fit then reads a body
+/// that approaches the wall as compressed along n, the contact's pressure, and one that slides
+/// along it as unsheared; Coulomb friction is the fluid pass's (kernels/wcsph.h).
+MM_INLINE Vec3 wallGhostVelocityOffset(Vec3 vi, Vec3 wallNormal) {
+    const float n2 = dot(wallNormal, wallNormal);
+    if (!(n2 > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
+    return (-2.0f * dot(vi, wallNormal) / n2) * wallNormal;
+}
+
 struct SolidOperatorArgs {
     const Vec3* position;
     const Vec3* velocity;
@@ -115,6 +127,7 @@ struct SolidOperatorArgs {
     const uint32_t* material;
     const SolidMaterial* solids;
     GridView grid;
+    BoundaryView boundary;  // walls: members of the fit (see wallGhostVelocityOffset)
     KernelParams kernel;
     SolidOperatorRows* rows;  // out: B_i; null when no material uses the fit
     Mat3* gradient;           // out: (grad u)_ab = du_a / dx_b
@@ -144,16 +157,27 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     const float H2 = a.kernel.H * a.kernel.H;
     float A[45] = {};  // lower triangle by rows
     float S = 0.0f;
-    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
-        if (r2 == 0.0f || a.material[j] != mi) return;
-        const float vw = a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2));
+    auto addMoment = [&](float vw, Vec3 xij) {
         float P[9];
         quadraticBasis((-invh) * xij, P);
         int k = 0;
         for (int r = 0; r < 9; ++r)
             for (int c = 0; c <= r; ++c) A[k++] += vw * P[r] * P[c];
         S += vw;
+    };
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || a.material[j] != mi) return;
+        addMoment(a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2)), xij);
     });
+    Vec3 wallNormal{0.0f, 0.0f, 0.0f};
+    if (a.boundary.count > 0)
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
+            if (r2 == 0.0f) return;
+            const float r = sqrtf(r2);
+            addMoment(a.boundary.volume[b] * cubicW(a.kernel, r), xib);
+            wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, r);
+        });
+    const Vec3 ghostOffset = wallGhostVelocityOffset(vi, wallNormal);
     if (S > 0.0f) {
         double M[81];
         for (int r = 0, k = 0; r < 9; ++r)
@@ -187,6 +211,13 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         addOuter(G, a.velocity[j] - vi, w, 1.0f);
         norm += length(w);
     });
+    if (a.boundary.count > 0)
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
+            if (r2 == 0.0f) return;
+            const Vec3 w = (a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2))) * operatorWeight(B, (-invh) * xib);
+            addOuter(G, ghostOffset, w, 1.0f);
+            norm += length(w);
+        });
     a.rows[i] = B;
     a.gradient[i] = G;
     a.waveRate[i] = a.solids[mi].waveSpeed * norm;
@@ -218,6 +249,7 @@ struct SolidForceArgs {
     const SymTensor* stress;              // deviatoric s, for the SPH sums of granular matter
     const SymTensor* artificial;          // R of each particle (kernels/elastoplastic.h)
     GridView grid;
+    BoundaryView boundary;
     KernelParams kernel;
     float spacingKernel;  // 1 / W(particle spacing), for f_ij = W(r) / W(dp)
     Vec3* acceleration;   // in/out: the solid's internal force is added
@@ -263,6 +295,21 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
         const float q = W * a.spacingKernel, q4 = q * q * q * q;
         if (q4 > 1.0f) acc += (a.mass[j] * (q4 - 1.0f)) * mul(Ri + a.artificial[j], cubicGradW(a.kernel, xij, r));
     });
+    // Walls: the adjoint of their ghost velocities in the fit (wallGhostVelocityOffset), which
+    // depend on u_i through -2 (u_i . n) n, so the force is 2 n (n . sigma_i sum_b w_ib): a
+    // push along the normal only, of the body's stress across the contact.
+    if (a.boundary.count > 0) {
+        Vec3 wallTraction{0.0f, 0.0f, 0.0f}, wallNormal{0.0f, 0.0f, 0.0f};
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, a.kernel.H * a.kernel.H,
+                         [&](uint32_t b, Vec3 xib, float r2) {
+                             if (r2 == 0.0f) return;
+                             const float r = sqrtf(r2);
+                             wallTraction += (a.boundary.volume[b] * cubicW(a.kernel, r)) * operatorWeight(Ti, (-invh) * xib);
+                             wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, r);
+                         });
+        const float n2 = dot(wallNormal, wallNormal);
+        if (n2 > 0.0f) stressForce += (2.0f * dot(wallNormal, wallTraction) / n2) * wallNormal;
+    }
     a.acceleration[i] += (1.0f / a.density[i]) * stressForce + acc;
 }
 

@@ -5,6 +5,7 @@
 // Adams 2012), so that a wall carries the hydrostatic pressure of the water against it.
 #include <cstdint>
 
+#include "kernels/boundary_view.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
 
@@ -25,18 +26,6 @@ struct FluidMaterial {
     float densityFloor;         // granular: the density at the pressure floor (0: none)
     int solidPairs;             // 1: a solid, whose pairs within the material take their pressure
                                 // force and continuity from kernels/solid_operators.h
-};
-
-/// Static boundary particles: sampled walls, floors and boxes.
-struct BoundaryView {
-    const Vec3* position;
-    const float* volume;     // V_b (m^3)
-    const float* viscosity;  // Monaghan alpha against this wall; 0 = free slip
-    const float* friction;   // Coulomb friction coefficient mu of this wall; 0 = none
-    float* pressure;         // p_b, extrapolated from the fluid each step (Pa)
-    float* densityRatio;     // rho_b / rho0 from p_b through the Tait equation
-    GridView grid;
-    int count;
 };
 
 /// Tait equation (Becker & Teschner 2007): p = B ((rho / rho0)^gamma - 1), gamma = 7 for
@@ -82,8 +71,9 @@ struct DensityRateArgs {
 /// summation's density error under disorder is of the same size, i.e. 100 % of rho g H; the
 /// continuity density also has no deficit at a free surface.
 /// A solid's pairs within its material take -rho_i tr (grad u)_i of the quadratic fit
-/// (kernels/solid_operators.h) instead of the first sum: it is exact for the bending field, and
-/// the pressure force of these pairs is its adjoint.
+/// (kernels/solid_operators.h) instead of the first sum, and so do its walls, which the fit
+/// holds: it is exact for the bending field, and the pressure force of these pairs is its
+/// adjoint.
 MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -107,7 +97,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         if (samePair)
             diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
     });
-    if (a.boundary.count > 0)
+    if (a.boundary.count > 0 && !mi.solidPairs)  // the fit holds the walls of a solid's own pairs
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             divergence += a.boundary.volume[b] * dot(vi, cubicGradW(a.kernel, xib, sqrtf(r2)));
@@ -219,7 +209,9 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc -= (scale * Pi) * grad;
             mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
         });
-        acc += push;
+        // A solid with the fit takes the walls' push from its stress (solid_operators.h); the
+        // push here still sets its friction limit.
+        if (!mi.solidPairs) acc += push;
         const float pushLength = length(push);
         if (mu > 0.0f && a.dt > 0.0f && pushLength > 0.0f) {
             const Vec3 n = (1.0f / pushLength) * push;

@@ -39,7 +39,7 @@ void StressModule::computeKinematics(StepContext& ctx) {
     }
     SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
-                        ctx.grid, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr, gradient_.data(),
+                        ctx.grid, ctx.boundary, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr, gradient_.data(),
                         anyQuadraticFit_ ? waveRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
     ctx.solidVelocityGradient = gradient_.data();
@@ -78,7 +78,7 @@ void StressModule::addForces(StepContext& ctx) {
             multiplyStressIntoRows(i, rows, stress, pressure, material, solids);
         });
     SolidForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
-                     material, solids, rows, stress, artificial_.data(), ctx.grid, ctx.kernel,
+                     material, solids, rows, stress, artificial_.data(), ctx.grid, ctx.boundary, ctx.kernel,
                      1.0f / cubicW(ctx.kernel, spacing_), p.get<Vec3>(field::acceleration)};
     parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
 }

@@ -11,6 +11,7 @@ add_executable(mmsim_tests
   elastoplastic_test.cpp
   cantilever_test.cpp
   rotating_cube_test.cpp
+  solid_wall_contact_test.cpp
   column_collapse_test.cpp
   vdb_cache_test.cpp
   frame_writer_test.cpp
