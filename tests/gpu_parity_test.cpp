@@ -87,19 +87,13 @@ void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu
         CHECK(ds <= 1e-2 * sScale);
     }
 }
-}  // namespace
 
-TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
+/// The jelly coarser than its own spacing, with overrides. 700 steps: free fall; to 1500:
+/// through the impact.
+void checkJellyParity(std::vector<std::string> overrides) {
     REQUIRE(cudaAvailable());
-    const Scene scene = test::loadConfig("dam_break.json");
-    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
-    checkParity(scene, 400, cpu, gpu);
-}
-
-TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") {
-    REQUIRE(cudaAvailable());
-    // Coarser than the scene's own spacing. 700 steps: free fall; to 1500: through the impact.
-    const Scene scene = test::loadConfig("jelly.json", {"simulation.particle_spacing=0.008"});
+    overrides.push_back("simulation.particle_spacing=0.008");
+    const Scene scene = test::loadConfig("jelly.json", overrides);
     Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
     checkParity(scene, 700, cpu, gpu);
     for (int s = 0; s < 800; ++s) {
@@ -129,6 +123,23 @@ TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") {
     WARN("after the impact (t = " << cpu.time() << " s): RMS particle difference " << rms / dx << " spacings");
     for (int m = 0; m < 3; ++m)
         for (int k = 0; k < 3; ++k) CHECK(std::fabs(com[m][0][k] - com[m][1][k]) / count[m] < 0.01 * dx);
+}
+}  // namespace
+
+TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
+    REQUIRE(cudaAvailable());
+    const Scene scene = test::loadConfig("dam_break.json");
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    checkParity(scene, 400, cpu, gpu);
+}
+
+TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") { checkJellyParity({}); }
+
+TEST_CASE("CPU and CUDA backends agree on the jelly with the quadratic fit (walls in the fit)", "[gpu]") {
+    checkJellyParity({"materials.elastic_jelly.stress_operators=quadratic_fit",
+                      "materials.elastic_jelly.artificial_stress=0.3",
+                      "materials.plastic_jelly_soft.stress_operators=quadratic_fit",
+                      "materials.plastic_jelly_firm.stress_operators=quadratic_fit"});
 }
 
 TEST_CASE("CPU and CUDA backends agree on the quadratic fit (spinning elastic cube)", "[gpu]") {
