@@ -4,8 +4,10 @@
 //
 // A material's stress_operators = "quadratic_fit" (elastic and plastic bodies); "sph" takes the
 // paper's sums (kernels/sph_stress_operators.h), and both are dispatched from here.
-// Not yet: contact with walls. The fit's traction of the pressure at a body's wall side is not
-// balanced by the walls' SPH push (kernels/wcsph.h), and a dropped jelly sinks through the floor.
+// Walls are members of each particle's fit, as a free-slip mirror of the body
+// (wallGhostVelocityOffset), and push with the adjoint of that. When the walls were left to the
+// fluid pass's SPH push instead, it did not balance the fit's traction at the body's lower face,
+// and a jelly dropped on its corner sank through the floor (tests/solid_wall_contact_test.cpp).
 //
 // Why not the paper's spiky gradient with a first-order (Bonet & Lok 1999) correction: at a free
 // surface a one-sided neighbourhood differentiates the bending field u_x = -kappa x y as if it
