@@ -30,7 +30,7 @@
 // the pair forces are equal and opposite (linear momentum exact).
 #include <cstdint>
 
-#include "kernels/boundary_view.h"
+#include "kernels/walls.h"
 #include "kernels/elastoplastic.h"
 #include "kernels/sph_stress_operators.h"
 #include "kernels/neighbour_grid.h"
@@ -114,7 +114,7 @@ MM_INLINE void choleskySolve(const double* l, int n, double* b) {
 /// body, u_b = u_i - 2 (u_i . n) n for static walls, with n the unit normal from the walls
 /// towards i (wallNormal, the direction of -sum_b V_b grad W_ib). The fit then reads a body
 /// that approaches the wall as compressed along n, the contact's pressure, and one that slides
-/// along it as unsheared; Coulomb friction is the fluid pass's (kernels/wcsph.h).
+/// along it as unsheared; Coulomb friction acts in the force (addSolidStressForce).
 MM_INLINE Vec3 wallGhostVelocityOffset(Vec3 vi, Vec3 wallNormal) {
     const float n2 = dot(wallNormal, wallNormal);
     if (!(n2 > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
@@ -254,6 +254,8 @@ struct SolidForceArgs {
     BoundaryView boundary;
     KernelParams kernel;
     float spacingKernel;  // 1 / W(particle spacing), for f_ij = W(r) / W(dp)
+    const Vec3* velocity; // for the walls' friction
+    float dt;             // the step the accelerations will be applied over (0 at the initial state)
     Vec3* acceleration;   // in/out: the solid's internal force is added
 };
 
@@ -300,17 +302,25 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     // Walls: the adjoint of their ghost velocities in the fit (wallGhostVelocityOffset), which
     // depend on u_i through -2 (u_i . n) n, so the force is 2 n (n . sigma_i sum_b w_ib): a
     // push along the normal only, of the body's stress across the contact.
+    // Coulomb friction takes this push as the normal one where it pushes. It is not clipped
+    // where it pulls: a particle's share of the contact alternates in sign between the layers
+    // near a sheared contact, and clipping the pulls lifted a sliding block off the floor.
     if (a.boundary.count > 0) {
         Vec3 wallTraction{0.0f, 0.0f, 0.0f}, wallNormal{0.0f, 0.0f, 0.0f};
+        float mu = 0.0f;
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, a.kernel.H * a.kernel.H,
                          [&](uint32_t b, Vec3 xib, float r2) {
                              if (r2 == 0.0f) return;
                              const float r = sqrtf(r2);
                              wallTraction += (a.boundary.volume[b] * cubicW(a.kernel, r)) * operatorWeight(Ti, (-invh) * xib);
                              wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, r);
+                             mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
                          });
         const float n2 = dot(wallNormal, wallNormal);
-        if (n2 > 0.0f) stressForce += (2.0f * dot(wallNormal, wallTraction) / n2) * wallNormal;
+        const float normal = n2 > 0.0f ? 2.0f * dot(wallNormal, wallTraction) / n2 : 0.0f;
+        const Vec3 push = (normal / a.density[i]) * wallNormal;
+        acc += push;
+        if (normal > 0.0f) acc += wallFriction(push, a.velocity[i], mu, a.dt);
     }
     a.acceleration[i] += (1.0f / a.density[i]) * stressForce + acc;
 }

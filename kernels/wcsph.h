@@ -5,7 +5,7 @@
 // Adams 2012), so that a wall carries the hydrostatic pressure of the water against it.
 #include <cstdint>
 
-#include "kernels/boundary_view.h"
+#include "kernels/walls.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
 
@@ -160,10 +160,7 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// (1997). Walls are free-slip unless their artificial viscosity or friction is set.
 /// Pairs within one solid material leave out the pressure term: it is part of the total stress
 /// that the stress module's force carries (kernels/solid_operators.h).
-/// Coulomb friction against walls: the walls' push a_n (their pressure terms) sets a limit
-/// mu |a_n| on the tangential deceleration, which opposes the velocity along the wall and is
-/// capped at |u_t| / dt so that it stops a particle but never reverses it. Unlike a wall
-/// viscosity it does not weaken as the spacing shrinks: what a granular floor needs.
+/// Coulomb friction against walls (wallFriction) takes the walls' pressure terms as their push.
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -209,19 +206,9 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc -= (scale * Pi) * grad;
             mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
         });
-        // A solid with the fit takes the walls' push from its stress (solid_operators.h); the
-        // push here still sets its friction limit.
-        if (!mi.solidPairs) acc += push;
-        const float pushLength = length(push);
-        if (mu > 0.0f && a.dt > 0.0f && pushLength > 0.0f) {
-            const Vec3 n = (1.0f / pushLength) * push;
-            const Vec3 vt = vi - dot(vi, n) * n;
-            const float speed = length(vt);
-            if (speed > 0.0f) {
-                const float limit = mu * pushLength, stop = speed / a.dt;
-                acc -= ((limit < stop ? limit : stop) / speed) * vt;
-            }
-        }
+        // A solid with the fit takes the walls' push, and its friction, from its stress
+        // (solid_operators.h).
+        if (!mi.solidPairs) acc += push + wallFriction(push, vi, mu, a.dt);
     }
     a.acceleration[i] = acc;
 }

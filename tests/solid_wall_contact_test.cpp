@@ -9,6 +9,9 @@
 //    the body's lower face, and the block settled 1.2 mm deep, seven times the elastic sag.
 //  - Dropped on a corner from 0.15 m, a block must stay out of the floor: every particle's
 //    centre above it. It sank through the floor before (a corner 0.03 m deep in a 0.04 m floor).
+//  - Sliding along the floor at 1 m/s, a block decelerates at mu g under Coulomb friction and
+//    keeps its speed on a frictionless floor: the wall does not shear it. Both sets of
+//    operators are held to it.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -19,14 +22,15 @@ using namespace mmsim;
 
 namespace {
 
-nlohmann::json blockScene(double bottom, double rotationDegrees, double friction) {
+nlohmann::json blockScene(double bottom, double rotationDegrees, double friction,
+                          const std::string& operators = "quadratic_fit") {
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "block_on_floor",
       "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1},
-      "materials": {"block": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3,
-                             "stress_operators": "quadratic_fit"}},
-      "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.1, -0.04, -0.1], "max": [0.2, 0.0, 0.2]}]
+      "materials": {"block": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3}},
+      "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.1, -0.04, -0.1], "max": [0.4, 0.0, 0.2]}]
     })");
+    j["materials"]["block"]["stress_operators"] = operators;
     j["sources"] = {{{"shape", "box"},
                      {"min", {0.0, bottom, 0.0}},
                      {"max", {0.1, bottom + 0.1, 0.1}},
@@ -41,6 +45,14 @@ double meanHeight(const Simulation& sim) {
     const std::vector<Vec3> x = test::positionsOf(sim);
     for (const Vec3& p : x) sum += p.y;
     return sum / double(x.size());
+}
+
+/// Mean velocity along x of all particles.
+double meanSpeedX(const Simulation& sim) {
+    const std::vector<float> u = sim.particles().downloadFloats(field::velocity);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < u.size(); i += 3) sum += u[i];
+    return sum / double(u.size() / 3);
 }
 
 double lowestHeight(const Simulation& sim) {
@@ -98,9 +110,33 @@ TEST_CASE("an elastic block dropped on its edge stays out of the floor and bounc
     }
     INFO("lowest particle centre " << lowest / dx << " spacings above the floor; the centre of mass rose "
                                    << rebound / dx << " spacings after the impact");
-    // Its corner particle's centre stays above the floor's surface (measured 0.75 spacings):
+    // Its corner particle's centre stays above the floor's surface (measured 0.86 spacings):
     // a particle's centre in the wall is contact lost.
     CHECK(lowest > 0.25 * dx);
-    // Elastic: it bounces (measured: the centre of mass rises 2.2 spacings after the impact).
+    // Elastic: it bounces (measured: the centre of mass rises 3.9 spacings after the impact).
     CHECK(rebound > dx);
+}
+
+TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all without friction", "[validation][solid][wall]") {
+    // Released at 1 m/s: with mu = 0.3 it slows by mu g t = 0.29 m/s in 0.1 s (it stops at 0.34 s).
+    const double g = 9.81, t = 0.1, v0 = 1.0;
+    for (const char* operators : {"quadratic_fit", "sph"}) {
+        for (double mu : {0.0, 0.3}) {
+            nlohmann::json j = blockScene(0.0, 0.0, mu, operators);
+            j["sources"][0]["velocity"] = {v0, 0.0, 0.0};
+            Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
+            sim.initialize();
+            sim.advanceTo(t);
+            const double slowed = v0 - meanSpeedX(sim), expected = mu * g * t;
+            INFO(operators << ", mu = " << mu << ": slowed by " << slowed << " m/s in " << t << " s against mu g t = "
+                           << expected);
+            // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, the quadratic
+            // fit within 10 % (measured +6 %: the normal force breathes with the block's vertical
+            // oscillation from its release). The SPH sums within 35 % (measured +29 %): their
+            // walls' push on a particle also carries its own pressure term, which the particle's
+            // one-sided neighbourhood cancels, and Coulomb's limit sees the sum of both.
+            const bool fit = std::string(operators) == "quadratic_fit";
+            CHECK(std::fabs(slowed - expected) < std::max((fit ? 0.1 : 0.35) * expected, 0.01));
+        }
+    }
 }
