@@ -208,7 +208,10 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         });
         // A solid with the fit takes the walls' push, and its friction, from its stress
         // (solid_operators.h).
-        if (!mi.solidPairs) acc += push + wallFriction(push, vi, mu, a.dt);
+        if (!mi.solidPairs) {
+            acc += push;
+            acc += wallFriction(push, vi, mu, a.dt);
+        }
     }
     a.acceleration[i] = acc;
 }
