@@ -6,9 +6,9 @@
 //    the drop height, and G). Released at its unloaded shape it oscillates about that, so the
 //    sag is averaged over some ten periods of its first vertical mode (4 H / c, 28 ms). Before
 //    the walls took part in the fit, the walls' SPH push did not balance the fit's traction at
-//    the body's lower face, and the block settled 1.2 mm deep, seven times the elastic sag.
-//  - Dropped on a corner from 0.15 m, a block must stay out of the floor: every particle's
-//    centre above it. It sank through the floor before (a corner 0.03 m deep in a 0.04 m floor).
+//    the body's lower face, and the block settled 1.2 mm deep, eight times the elastic sag.
+//  - Dropped on an edge from 0.15 m, a block must stay out of the floor: every particle's
+//    centre above it. It sank through the floor before (an edge 0.03 m deep in a 0.04 m floor).
 //  - Sliding along the floor at 1 m/s, a block decelerates at mu g under Coulomb friction and
 //    keeps its speed on a frictionless floor: the wall does not shear it. Both sets of
 //    operators are held to it.
