@@ -7,7 +7,7 @@
 // Walls are members of each particle's fit, as a free-slip mirror of the body
 // (wallGhostVelocityOffset), and push with the adjoint of that. When the walls were left to the
 // fluid pass's SPH push instead, it did not balance the fit's traction at the body's lower face,
-// and a jelly dropped on its corner sank through the floor (tests/solid_wall_contact_test.cpp).
+// and a jelly dropped on its edge sank through the floor (tests/solid_wall_contact_test.cpp).
 //
 // Why not the paper's spiky gradient with a first-order (Bonet & Lok 1999) correction: at a free
 // surface a one-sided neighbourhood differentiates the bending field u_x = -kappa x y as if it
