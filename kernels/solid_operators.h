@@ -312,7 +312,8 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
                          [&](uint32_t b, Vec3 xib, float r2) {
                              if (r2 == 0.0f) return;
                              const float r = sqrtf(r2);
-                             wallTraction += (a.boundary.volume[b] * cubicW(a.kernel, r)) * operatorWeight(Ti, (-invh) * xib);
+                             const float vw = a.boundary.volume[b] * cubicW(a.kernel, r);
+                             wallTraction += vw * operatorWeight(Ti, (-invh) * xib);
                              wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, r);
                              mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
                          });
