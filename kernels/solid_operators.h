@@ -40,16 +40,34 @@
 namespace mmsim {
 
 /// B_i: the three rows of the inverse moment matrix that give the linear coefficients, scaled
-/// by 1 / (S_i h). All zero for a particle without a usable neighbourhood (no gradient, and no
-/// stress force from it).
+/// by 1 / (S_i h), and whether the walls are members of the fit this step (wallsInFit).
 struct SolidOperatorRows {
     float r[3][9];
+    int wallContact;  // 1: the walls were in the gradient, so their adjoint push acts in the force
 };
 
 /// Ridge added to the quadratic diagonal of the normalised moment matrix: it keeps the fit
 /// determined where a neighbourhood holds too few distinct points for nine terms (an edge, a
 /// corner, a thin sheet) and is too small to bias a full one (A's quadratic diagonal is near 1).
 constexpr float kSolidOperatorRidge = 1e-3f;
+
+/// The nine-term fit needs at least this many neighbours of the particle's own body (walls not
+/// counted). A lattice corner has 19 within H = 2.6 spacings. With fewer, only the ridge bounds
+/// the quadratic terms, and the weights grow (nine times a full neighbourhood's for four nearly
+/// coplanar neighbours, tests/solid_operators_test.cpp): particles torn off the elastic jelly at
+/// its impact at 4 mm went into a step-to-step oscillation with such weights.
+constexpr int kMinQuadraticFitMembers = 12;
+
+/// The linear fit is taken where every squared pivot of its normalised moments is at least this:
+/// a full neighbourhood's are about 0.3 (kCubicSplineSecondMoment), so its weights are within
+/// about ten times a full one's.
+constexpr float kLinearFitMinPivot = 0.03f;
+
+/// int W(r) (x / h)^2 dV for the cubic spline of smoothing length h (support 2h): 0.9 / 3.
+/// Where neither fit is determined, w_ij = V_j W_ij d_ij / (0.3 h): the gradient that a full
+/// neighbourhood reads exactly, uncorrected, so that a sparse one reads less of it, with weights
+/// no larger than a full one's.
+constexpr float kCubicSplineSecondMoment = 0.3f;
 
 /// The elastic time-step bound dt <= cfl kSolidWaveStepFactor / max_i (c_P sum_j |w_ij|).
 /// The fastest elastic mode of the discrete operators is at most omega = c_P max_i sum_j |w_ij|
@@ -121,6 +139,21 @@ MM_INLINE Vec3 wallGhostVelocityOffset(Vec3 vi, Vec3 wallNormal) {
     return (-2.0f * dot(vi, wallNormal) / n2) * wallNormal;
 }
 
+/// Whether a wall is in contact with particle i, and so a member of its fit: while it
+/// approaches the wall, or while its stress presses on it, n . sigma_i n < 0 for the total
+/// stress sigma = s - p I. A mirror held in the fit as the body leaves the wall would read the
+/// leaving as tension and pull the body back (the adjoint push pulls); an elastic jelly's
+/// lowest layer then stayed on the floor as the jelly rebounded, and its torn-off particles
+/// blew up (configs/jelly.json at 4 mm). The contact is unilateral, as a floor is.
+MM_INLINE bool wallsInFit(Vec3 vi, Vec3 wallNormal, const SymTensor& s, float p) {
+    if (!(dot(wallNormal, wallNormal) > 0.0f)) return false;
+    if (dot(vi, wallNormal) < 0.0f) return true;
+    const Vec3 n = wallNormal;
+    const Vec3 sn{s.xx * n.x + s.xy * n.y + s.xz * n.z, s.xy * n.x + s.yy * n.y + s.yz * n.z,
+                  s.xz * n.x + s.yz * n.y + s.zz * n.z};
+    return dot(n, sn) - p * dot(n, n) < 0.0f;
+}
+
 struct SolidOperatorArgs {
     const Vec3* position;
     const Vec3* velocity;
@@ -128,6 +161,8 @@ struct SolidOperatorArgs {
     const float* density;
     const uint32_t* material;
     const SolidMaterial* solids;
+    const SymTensor* stress;  // s and p of the last step, for wallsInFit
+    const float* pressure;
     GridView grid;
     BoundaryView boundary;  // walls: members of the fit (see wallGhostVelocityOffset)
     KernelParams kernel;
@@ -138,9 +173,9 @@ struct SolidOperatorArgs {
 
 /// The fit's rows B_i, the velocity gradient and c_P sum_j |w_ij| of particle i: the operator's
 /// gain times the wave speed bounds the fastest elastic frequency the particle takes part in. Where the nine-term
-/// fit is singular (fewer than about nine distinct neighbours) the linear fit is used (the
-/// corrected gradient of Bonet & Lok); where that is singular too (fewer than three
-/// non-coplanar neighbours) the particle gets no operator.
+/// fit is not determined (fewer than kMinQuadraticFitMembers neighbours of its body, or a set
+/// without spread in some direction) the linear fit is used (the corrected gradient of Bonet &
+/// Lok); where that is ill-conditioned too, the uncorrected weights (kCubicSplineSecondMoment).
 MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     SolidOperatorRows B{};
     const uint32_t mi = a.material[i];
@@ -167,17 +202,23 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             for (int c = 0; c <= r; ++c) A[k++] += vw * P[r] * P[c];
         S += vw;
     };
+    int ownMembers = 0;
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
         addMoment(a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2)), xij);
+        ++ownMembers;
     });
     Vec3 wallNormal{0.0f, 0.0f, 0.0f};
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            const float r = sqrtf(r2);
-            addMoment(a.boundary.volume[b] * cubicW(a.kernel, r), xib);
-            wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, r);
+            wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, sqrtf(r2));
+        });
+    B.wallContact = wallsInFit(vi, wallNormal, a.stress[i], a.pressure[i]) ? 1 : 0;
+    if (B.wallContact)
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
+            if (r2 == 0.0f) return;
+            addMoment(a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2)), xib);
         });
     const Vec3 ghostOffset = wallGhostVelocityOffset(vi, wallNormal);
     if (S > 0.0f) {
@@ -185,17 +226,17 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         for (int r = 0, k = 0; r < 9; ++r)
             for (int c = 0; c <= r; ++c, ++k) M[r * 9 + c] = M[c * 9 + r] = double(A[k]) / double(S);
         for (int q = 3; q < 9; ++q) M[q * 9 + q] += double(kSolidOperatorRidge);
-        int n = 9;
         // The normalised moments of a full neighbourhood are near 1 and the ridge keeps every
         // quadratic pivot above 1e-3, so a pivot below half of that is a direction without spread
         // (a sheet one particle thick), where the fit's weights would have no bound.
-        const double minPivot = 0.5 * double(kSolidOperatorRidge);
-        if (!choleskyInPlace(M, 9, minPivot)) {
-            n = 3;
+        int n = 0;
+        if (ownMembers >= kMinQuadraticFitMembers && choleskyInPlace(M, 9, 0.5 * double(kSolidOperatorRidge))) {
+            n = 9;
+        } else {
             for (int r = 0, k = 0; r < 9; ++r)
                 for (int c = 0; c <= r; ++c, ++k)
                     if (r < 3) M[r * 3 + c] = M[c * 3 + r] = double(A[k]) / double(S);
-            if (!choleskyInPlace(M, 3, minPivot)) n = 0;
+            if (choleskyInPlace(M, 3, double(kLinearFitMinPivot))) n = 3;
         }
         for (int row = 0; row < 3 && n > 0; ++row) {
             double e[9] = {};
@@ -203,6 +244,8 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             choleskySolve(M, n, e);  // row `row` of the inverse (A is symmetric)
             for (int c = 0; c < n; ++c) B.r[row][c] = float(e[c] / (double(S) * double(h)));
         }
+        if (n == 0)  // too few neighbours, or too flat a set, to fit: the uncorrected weights
+            for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (kCubicSplineSecondMoment * h);
     }
     Mat3 G = zeroMat3();
     float norm = 0.0f;
@@ -213,7 +256,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         addOuter(G, a.velocity[j] - vi, w, 1.0f);
         norm += length(w);
     });
-    if (a.boundary.count > 0)
+    if (B.wallContact)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const Vec3 w = (a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2))) * operatorWeight(B, (-invh) * xib);
@@ -235,6 +278,7 @@ MM_INLINE void multiplyStressIntoRows(int i, SolidOperatorRows* rows, const SymT
     const Mat3 sigma = toMat3(SymTensor{s.xx - p, s.yy - p, s.zz - p, s.xy, s.yz, s.xz});
     const SolidOperatorRows B = rows[i];
     SolidOperatorRows T;
+    T.wallContact = B.wallContact;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 9; ++c)
             T.r[r][c] = sigma.m[r][0] * B.r[0][c] + sigma.m[r][1] * B.r[1][c] + sigma.m[r][2] * B.r[2][c];
@@ -305,7 +349,7 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     // Coulomb friction takes this push as the normal one where it pushes. It is not clipped
     // where it pulls: a particle's share of the contact alternates in sign between the layers
     // near a sheared contact, and clipping the pulls lifted a sliding block off the floor.
-    if (a.boundary.count > 0) {
+    if (Ti.wallContact) {
         Vec3 wallTraction{0.0f, 0.0f, 0.0f}, wallNormal{0.0f, 0.0f, 0.0f};
         float mu = 0.0f;
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, a.kernel.H * a.kernel.H,

@@ -193,22 +193,24 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     if (a.boundary.count > 0) {
         Vec3 push{0.0f, 0.0f, 0.0f};
         float mu = 0.0f;
+        // A solid with the fit takes the walls' push, and its friction, from its stress
+        // (solid_operators.h); only the walls' artificial viscosity is left to this pass.
+        const bool pushes = !mi.solidPairs;
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float r = sqrtf(r2);
             const Vec3 grad = cubicGradW(a.kernel, xib, r);
             const float rhob = mi.restDensity * a.boundary.densityRatio[b];
-            const float prb = a.boundary.pressure[b] / (rhob * rhob);
             const float Pi = artificialViscosity(a.boundary.viscosity[b], mi.soundSpeed, 0.5f * (rhoi + rhob), h,
                                                  vi, xib, r2);
             const float scale = rhob * a.boundary.volume[b];
-            push -= (scale * (pri + prb)) * grad;
             acc -= (scale * Pi) * grad;
-            mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
+            if (pushes) {
+                push -= (scale * (pri + a.boundary.pressure[b] / (rhob * rhob))) * grad;
+                mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
+            }
         });
-        // A solid with the fit takes the walls' push, and its friction, from its stress
-        // (solid_operators.h).
-        if (!mi.solidPairs) {
+        if (pushes) {
             acc += push;
             acc += wallFriction(push, vi, mu, a.dt);
         }

@@ -9,6 +9,7 @@ add_executable(mmsim_tests
   gpu_parity_test.cpp
   simulation_test.cpp
   elastoplastic_test.cpp
+  solid_operators_test.cpp
   cantilever_test.cpp
   rotating_cube_test.cpp
   solid_wall_contact_test.cpp

@@ -113,7 +113,8 @@ TEST_CASE("an elastic block dropped on its edge stays out of the floor and bounc
     // Its corner particle's centre stays above the floor's surface (measured 0.86 spacings):
     // a particle's centre in the wall is contact lost.
     CHECK(lowest > 0.25 * dx);
-    // Elastic: it bounces (measured: the centre of mass rises 3.9 spacings after the impact).
+    // Elastic: it bounces (measured: the centre of mass rises 5.2 spacings after the impact; 3.9
+    // while the walls were held in the fit also as the block left them, kernels/solid_operators.h).
     CHECK(rebound > dx);
 }
 
@@ -131,7 +132,7 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
             INFO(operators << ", mu = " << mu << ": slowed by " << slowed << " m/s in " << t << " s against mu g t = "
                            << expected);
             // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, the quadratic
-            // fit within 10 % (measured +6 %: the normal force breathes with the block's vertical
+            // fit within 10 % (measured -0.4 %; the normal force breathes with the block's vertical
             // oscillation from its release). The SPH sums within 35 % (measured +29 %): their
             // walls' push on a particle also carries its own pressure term, which the particle's
             // one-sided neighbourhood cancels, and Coulomb's limit sees the sum of both.

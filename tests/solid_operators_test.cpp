@@ -1,0 +1,167 @@
+// The solids' velocity gradient (kernels/solid_operators.h) on a particle lattice: exact for a
+// quadratic velocity field at every particle of a block, corners included; bounded weights for
+// a particle torn off a body; and the walls' unilateral contact.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "kernels/solid_operators.h"
+#include "solver/neighbour_grid.h"
+
+using namespace mmsim;
+
+namespace {
+
+constexpr float kSpacing = 0.01f;
+
+/// A velocity field with linear and quadratic parts, and its exact gradient (du_a / dx_b).
+Vec3 fieldAt(Vec3 x) {
+    return Vec3{0.3f * x.y + 20.0f * x.y * x.y, -0.2f * x.x + 15.0f * x.x * x.z, 0.1f * x.z + 10.0f * x.x * x.y};
+}
+Mat3 gradientAt(Vec3 x) {
+    Mat3 g = zeroMat3();
+    g.m[0][1] = 0.3f + 40.0f * x.y;
+    g.m[1][0] = -0.2f + 15.0f * x.z;
+    g.m[1][2] = 15.0f * x.x;
+    g.m[2][2] = 0.1f;
+    g.m[2][0] = 10.0f * x.y;
+    g.m[2][1] = 10.0f * x.x;
+    return g;
+}
+
+struct Operators {
+    std::vector<Vec3> position;
+    std::vector<Mat3> gradient;
+    std::vector<SolidOperatorRows> rows;
+    std::vector<float> waveRate;  // sum_j |w_ij| with a wave speed of 1
+};
+
+/// computeSolidOperator at every particle of `points` (one elastic material, no walls, rest
+/// density, the field above as velocity), on the CPU.
+Operators operatorsOf(const std::vector<Vec3>& points) {
+    const int n = int(points.size());
+    ParticleStore store(Backend::Cpu);
+    for (const FieldSpec& f : coreFieldSpecs()) store.addField(f);
+    store.resize(n);
+    std::vector<uint32_t> words(static_cast<std::size_t>(n) * 3), ids(static_cast<std::size_t>(n));
+    std::memcpy(words.data(), points.data(), words.size() * 4);
+    for (int i = 0; i < n; ++i) ids[std::size_t(i)] = uint32_t(i);
+    store.uploadWords(field::position, words);
+    store.uploadWords(field::id, ids);
+    const float H = 2.6f * kSpacing;
+    NeighbourGrid grid(Backend::Cpu, Vec3{-0.1f, -0.1f, -0.1f}, Vec3{0.3f, 0.1f, 0.1f}, H);
+    grid.sortAndBuild(store);
+
+    Operators out;
+    out.position = std::vector<Vec3>(std::size_t(n));
+    Vec3* x = store.get<Vec3>(field::position);
+    Vec3* v = store.get<Vec3>(field::velocity);
+    float* mass = store.get<float>(field::mass);
+    float* density = store.get<float>(field::density);
+    uint32_t* material = store.get<uint32_t>(field::material);
+    for (int i = 0; i < n; ++i) {
+        v[i] = fieldAt(x[i]);
+        density[i] = 1000.0f;
+        mass[i] = 1000.0f * kSpacing * kSpacing * kSpacing;
+        material[i] = 0;
+        out.position[std::size_t(i)] = x[i];
+    }
+    SolidMaterial solid{};
+    solid.model = 1;
+    solid.quadraticFit = 1;
+    solid.waveSpeed = 1.0f;
+    std::vector<SymTensor> stress(std::size_t(n), SymTensor{});
+    std::vector<float> pressure(std::size_t(n), 0.0f);
+    out.gradient.resize(std::size_t(n));
+    out.rows.resize(std::size_t(n));
+    out.waveRate.resize(std::size_t(n));
+    BoundaryView walls{};
+    SolidOperatorArgs a{x, v, mass, density, material, &solid, stress.data(), pressure.data(), grid.view(), walls,
+                        makeKernelParams(H), out.rows.data(), out.gradient.data(), out.waveRate.data()};
+    for (int i = 0; i < n; ++i) computeSolidOperator(i, a);
+    return out;
+}
+
+float largestDifference(const Mat3& a, const Mat3& b) {
+    float d = 0.0f;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) d = std::fmax(d, std::fabs(a.m[r][c] - b.m[r][c]));
+    return d;
+}
+
+}  // namespace
+
+TEST_CASE("the quadratic fit differentiates a quadratic field exactly, corners included", "[unit][solid]") {
+    std::vector<Vec3> block;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int k = 0; k < 8; ++k) block.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+    const Operators ops = operatorsOf(block);
+    float worst = 0.0f, worstCorner = 0.0f, largest = 0.0f;
+    for (std::size_t i = 0; i < block.size(); ++i) {
+        const Vec3 x = ops.position[i];
+        const float err = largestDifference(ops.gradient[i], gradientAt(x));
+        worst = std::fmax(worst, err);
+        largest = std::fmax(largest, largestDifference(gradientAt(x), zeroMat3()));
+        const bool corner = (x.x < 0.5f * kSpacing || x.x > 6.5f * kSpacing) &&
+                            (x.y < 0.5f * kSpacing || x.y > 6.5f * kSpacing) &&
+                            (x.z < 0.5f * kSpacing || x.z > 6.5f * kSpacing);
+        if (corner) worstCorner = std::fmax(worstCorner, err);
+    }
+    // Exact but for the ridge on the quadratic terms (1e-3 of their moments), which biases a fit
+    // by a few tenths of a per cent of the gradient; a linear fit misses it at the faces by up to
+    // h |d2u / dx2|, a sixth of the largest component here.
+    INFO("largest error of a gradient component " << worst << " 1/s (corners " << worstCorner
+                                                  << "), largest component " << largest << " 1/s");
+    CHECK(worst < 0.01f * largest);
+}
+
+TEST_CASE("a particle torn off a body gets weights no larger than a full neighbourhood's", "[unit][solid]") {
+    // A lattice block for the reference, and far from it a particle with four neighbours, nearly
+    // in one plane: too few for nine terms, and too flat for a well-conditioned linear fit. The
+    // nine-term fit with its ridge took them, with weights nine times a full neighbourhood's
+    // (sum 2011 / m against 220 / m); spray particles torn from the elastic jelly at its impact
+    // (configs/jelly.json at 4 mm) went into a step-to-step oscillation with such weights.
+    std::vector<Vec3> points;
+    for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 7; ++j)
+            for (int k = 0; k < 7; ++k) points.push_back(kSpacing * Vec3{float(i - 3), float(j - 3), float(k - 3)});
+    const Vec3 torn{0.2f, 0.0f, 0.0f};
+    const Vec3 offsets[] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0.15f}, {-1, 0.2f, -0.1f}};  // in spacings
+    points.push_back(torn);
+    for (Vec3 d : offsets) points.push_back(torn + kSpacing * d);
+    const Operators ops = operatorsOf(points);
+    float full = 0.0f, sparse = 0.0f;
+    Mat3 sparseGradient = zeroMat3();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec3 x = ops.position[i];
+        if (dot(x, x) == 0.0f) full = ops.waveRate[i];
+        const Vec3 d = x - torn;
+        if (dot(d, d) == 0.0f) {
+            sparse = ops.waveRate[i];
+            sparseGradient = ops.gradient[i];
+        }
+    }
+    INFO("sum_j |w_ij|: full neighbourhood " << full << " 1/m, torn-off particle " << sparse << " 1/m");
+    REQUIRE(full > 0.0f);
+    CHECK(sparse > 0.0f);
+    CHECK(sparse < full);
+    // Its gradient is bounded by the field's (under-read, as where neighbours are missing).
+    CHECK(largestDifference(sparseGradient, zeroMat3()) < 2.0f * largestDifference(gradientAt(torn), zeroMat3()));
+}
+
+TEST_CASE("walls are in a solid particle's fit while it approaches them or presses on them", "[unit][solid]") {
+    const Vec3 up{0.0f, 3.0f, 0.0f};  // the wall normal, from the floor towards the particle
+    const SymTensor none{};
+    CHECK(wallsInFit(Vec3{0.0f, -0.1f, 0.0f}, up, none, 0.0f));       // approaching
+    CHECK(wallsInFit(Vec3{0.0f, 0.1f, 0.0f}, up, none, 100.0f));      // leaving, still compressed
+    CHECK_FALSE(wallsInFit(Vec3{0.0f, 0.1f, 0.0f}, up, none, -100.0f));  // leaving in tension
+    SymTensor pull{};
+    pull.yy = 300.0f;  // deviatoric tension along the normal beats a pressure of 100 Pa
+    CHECK_FALSE(wallsInFit(Vec3{1.0f, 0.0f, 0.0f}, up, pull, 100.0f));
+    SymTensor shear{};
+    shear.xz = 1e4f;  // a shear stress on other planes does not press on the wall
+    CHECK(wallsInFit(Vec3{1.0f, 0.0f, 0.0f}, up, shear, 100.0f));
+    CHECK_FALSE(wallsInFit(Vec3{0.0f, -1.0f, 0.0f}, Vec3{0.0f, 0.0f, 0.0f}, none, 100.0f));  // no wall
+}
