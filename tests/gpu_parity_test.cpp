@@ -88,15 +88,16 @@ void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu
     }
 }
 
-/// The jelly coarser than its own spacing, with overrides. 700 steps: free fall; to 1500:
-/// through the impact.
+/// The jelly coarser than its own spacing, with overrides: 700 steps of free fall, then on to
+/// t = 0.24 s, through the impact (the lowest corners land at about 0.16 s), by time, since the
+/// fit takes shorter steps than the SPH sums.
 void checkJellyParity(std::vector<std::string> overrides) {
     REQUIRE(cudaAvailable());
     overrides.push_back("simulation.particle_spacing=0.008");
     const Scene scene = test::loadConfig("jelly.json", overrides);
     Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
     checkParity(scene, 700, cpu, gpu);
-    for (int s = 0; s < 800; ++s) {
+    while (cpu.time() < 0.24) {
         const float dt = cpu.chooseTimeStep();
         cpu.step(dt);
         gpu.step(dt);
