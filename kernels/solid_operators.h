@@ -139,12 +139,21 @@ MM_INLINE Vec3 wallGhostVelocityOffset(Vec3 vi, Vec3 wallNormal) {
     return (-2.0f * dot(vi, wallNormal) / n2) * wallNormal;
 }
 
-/// Whether a wall is in contact with particle i, and so a member of its fit: while it
-/// approaches the wall, or while its stress presses on it, n . sigma_i n < 0 for the total
-/// stress sigma = s - p I. A mirror held in the fit as the body leaves the wall would read the
-/// leaving as tension and pull the body back (the adjoint push pulls); an elastic jelly's
-/// lowest layer then stayed on the floor as the jelly rebounded, and its torn-off particles
-/// blew up (configs/jelly.json at 4 mm). The contact is unilateral, as a floor is.
+/// A wall takes part in a particle's fit only once one of its particles is closer than this
+/// many spacings: 1 for a body particle resting over a wall particle, 1.22 for one over the
+/// middle of a wall cell. Engaged from the kernel's reach instead (2.6 spacings), the mirror met
+/// a falling body early and held it off: the lowest centre of a block dropped on its edge came
+/// no closer than 0.86 spacings to the floor (0.43 with this), and the elastic jelly rested with
+/// its lowest centres at 1.07 spacings, where a block set down rests at 0.49.
+constexpr float kWallContactSpacings = 1.25f;
+
+/// Whether a wall in reach (kWallContactSpacings) is in contact with particle i, and so a
+/// member of its fit: while it approaches the wall, or while its stress presses on it,
+/// n . sigma_i n < 0 for the total stress sigma = s - p I. A mirror held in the fit as the body
+/// leaves the wall would read the leaving as tension and pull the body back (the adjoint push
+/// pulls); an elastic jelly's lowest layer then stayed on the floor as the jelly rebounded, and
+/// its torn-off particles blew up (configs/jelly.json at 4 mm). The contact is unilateral, as a
+/// floor is.
 MM_INLINE bool wallsInFit(Vec3 vi, Vec3 wallNormal, const SymTensor& s, float p) {
     if (!(dot(wallNormal, wallNormal) > 0.0f)) return false;
     if (dot(vi, wallNormal) < 0.0f) return true;
@@ -165,6 +174,7 @@ struct SolidOperatorArgs {
     const float* pressure;
     GridView grid;
     BoundaryView boundary;  // walls: members of the fit (see wallGhostVelocityOffset)
+    float contactDistance;  // a wall particle closer than this touches (kWallContactSpacings)
     KernelParams kernel;
     SolidOperatorRows* rows;  // out: B_i; null when no material uses the fit
     Mat3* gradient;           // out: (grad u)_ab = du_a / dx_b
@@ -209,12 +219,15 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         ++ownMembers;
     });
     Vec3 wallNormal{0.0f, 0.0f, 0.0f};
+    float nearestWall2 = H2;
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, sqrtf(r2));
+            nearestWall2 = r2 < nearestWall2 ? r2 : nearestWall2;
         });
-    B.wallContact = wallsInFit(vi, wallNormal, a.stress[i], a.pressure[i]) ? 1 : 0;
+    B.wallContact = nearestWall2 < a.contactDistance * a.contactDistance &&
+                    wallsInFit(vi, wallNormal, a.stress[i], a.pressure[i]);
     if (B.wallContact)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;

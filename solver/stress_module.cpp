@@ -39,9 +39,9 @@ void StressModule::computeKinematics(StepContext& ctx) {
     }
     SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
-                        p.get<SymTensor>(field::stress), p.get<float>(field::pressure),
-                        ctx.grid, ctx.boundary, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr, gradient_.data(),
-                        anyQuadraticFit_ ? waveRate_.data() : nullptr};
+                        p.get<SymTensor>(field::stress), p.get<float>(field::pressure), ctx.grid, ctx.boundary,
+                        kWallContactSpacings * spacing_, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr,
+                        gradient_.data(), anyQuadraticFit_ ? waveRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
     ctx.solidVelocityGradient = gradient_.data();
 }

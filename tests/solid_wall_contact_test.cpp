@@ -87,7 +87,7 @@ TEST_CASE("an elastic block at rest on the floor sags by its elastic shortening"
     const double sag = sagSum / samples;
     INFO("mean sag " << sag * 1e3 << " mm against rho g H^2 / (3 E) = " << expectedSag * 1e3 << " mm (E = " << E
                      << " Pa); lowest particle centre " << lowest / dx << " spacings above the floor");
-    // Within 10 % (measured 0.8 % low): the lowest layer's stress is read through the fit's
+    // Within 10 % (measured 1.6 % high): the lowest layer's stress is read through the fit's
     // mirror, which is first order across the contact; ten periods average the oscillation to
     // a few per cent.
     CHECK(sag == Approx(expectedSag).epsilon(0.10));
@@ -110,11 +110,13 @@ TEST_CASE("an elastic block dropped on its edge stays out of the floor and bounc
     }
     INFO("lowest particle centre " << lowest / dx << " spacings above the floor; the centre of mass rose "
                                    << rebound / dx << " spacings after the impact");
-    // Its corner particle's centre stays above the floor's surface (measured 0.86 spacings):
+    // Its corner particle's centre stays above the floor's surface (measured 0.43 spacings):
     // a particle's centre in the wall is contact lost.
     CHECK(lowest > 0.25 * dx);
-    // Elastic: it bounces (measured: the centre of mass rises 5.2 spacings after the impact; 3.9
-    // while the walls were held in the fit also as the block left them, kernels/solid_operators.h).
+    // Elastic: it bounces (measured: the centre of mass rises 2.4 spacings after the impact).
+    // (While the walls joined the fit from the kernel's reach, the corner came no closer than
+    // 0.86 spacings and the block rose 3.9, or 5.2 once they let a leaving body go:
+    // kernels/solid_operators.h.)
     CHECK(rebound > dx);
 }
 
@@ -132,7 +134,7 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
             INFO(operators << ", mu = " << mu << ": slowed by " << slowed << " m/s in " << t << " s against mu g t = "
                            << expected);
             // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, the quadratic
-            // fit within 10 % (measured -0.4 %; the normal force breathes with the block's vertical
+            // fit within 10 % (measured -0.6 %; the normal force breathes with the block's vertical
             // oscillation from its release). The SPH sums within 35 % (measured +29 %): their
             // walls' push on a particle also carries its own pressure term, which the particle's
             // one-sided neighbourhood cancels, and Coulomb's limit sees the sum of both.
