@@ -1,7 +1,6 @@
 // The neighbour grid against brute force, on random and clustered point sets, and on points
 // outside the domain (clamped cells). Every backend present is checked the same way.
 #include <catch2/catch.hpp>
-#include <cstring>
 #include <random>
 
 #include "tests/neighbour_probe.h"
@@ -10,21 +9,8 @@ using namespace mmsim;
 
 namespace {
 
-ParticleStore makeStore(Backend b, const std::vector<Vec3>& points) {
-    ParticleStore store(b);
-    for (const FieldSpec& f : coreFieldSpecs()) store.addField(f);
-    const int n = int(points.size());
-    store.resize(n);
-    std::vector<uint32_t> words(static_cast<std::size_t>(n) * 3), ids(static_cast<std::size_t>(n));
-    std::memcpy(words.data(), points.data(), words.size() * 4);
-    for (int i = 0; i < n; ++i) ids[std::size_t(i)] = uint32_t(i);
-    store.uploadWords(field::position, words);
-    store.uploadWords(field::id, ids);
-    return store;
-}
-
 void checkAgainstBruteForce(Backend b, const std::vector<Vec3>& points, Vec3 lo, Vec3 hi, float radius) {
-    ParticleStore store = makeStore(b, points);
+    ParticleStore store = test::storeOfPoints(b, points);
     NeighbourGrid grid(b, lo, hi, radius);
     const test::NeighbourSummary got = test::probeNeighbours(store, grid, radius);
     REQUIRE(got.id.size() == points.size());

@@ -3,11 +3,10 @@
 // a particle torn off a body; and the walls' unilateral contact.
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 #include "kernels/solid_operators.h"
-#include "solver/neighbour_grid.h"
+#include "tests/neighbour_probe.h"
 
 using namespace mmsim;
 
@@ -41,14 +40,7 @@ struct Operators {
 /// density, the field above as velocity), on the CPU.
 Operators operatorsOf(const std::vector<Vec3>& points) {
     const int n = int(points.size());
-    ParticleStore store(Backend::Cpu);
-    for (const FieldSpec& f : coreFieldSpecs()) store.addField(f);
-    store.resize(n);
-    std::vector<uint32_t> words(static_cast<std::size_t>(n) * 3), ids(static_cast<std::size_t>(n));
-    std::memcpy(words.data(), points.data(), words.size() * 4);
-    for (int i = 0; i < n; ++i) ids[std::size_t(i)] = uint32_t(i);
-    store.uploadWords(field::position, words);
-    store.uploadWords(field::id, ids);
+    ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
     const float H = 2.6f * kSpacing;
     NeighbourGrid grid(Backend::Cpu, Vec3{-0.1f, -0.1f, -0.1f}, Vec3{0.3f, 0.1f, 0.1f}, H);
     grid.sortAndBuild(store);
