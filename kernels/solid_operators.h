@@ -157,10 +157,7 @@ constexpr float kWallContactSpacings = 1.25f;
 MM_INLINE bool wallsInFit(Vec3 vi, Vec3 wallNormal, const SymTensor& s, float p) {
     if (!(dot(wallNormal, wallNormal) > 0.0f)) return false;
     if (dot(vi, wallNormal) < 0.0f) return true;
-    const Vec3 n = wallNormal;
-    const Vec3 sn{s.xx * n.x + s.xy * n.y + s.xz * n.z, s.xy * n.x + s.yy * n.y + s.yz * n.z,
-                  s.xz * n.x + s.yz * n.y + s.zz * n.z};
-    return dot(n, sn) - p * dot(n, n) < 0.0f;
+    return dot(wallNormal, mul(s, wallNormal)) - p * dot(wallNormal, wallNormal) < 0.0f;
 }
 
 struct SolidOperatorArgs {
