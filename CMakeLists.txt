@@ -62,7 +62,8 @@ set(HOST_SOURCES
   io/scene.cpp
   io/scene_setup.cpp
   io/particle_frame_hdf5.cpp
-  io/run_scene.cpp
+  driver/run_scene.cpp
+  driver/bench.cpp
   io/vdb_cache.cpp
   io/mesh_source.cpp
   io/frame_writer.cpp
@@ -70,9 +71,9 @@ set(HOST_SOURCES
   io/atomic_file.cpp
   io/hdf5_support.cpp
   io/checkpoint.cpp
-  io/run_summary.cpp
-  io/progress.cpp
-  io/output_folder.cpp
+  driver/run_summary.cpp
+  driver/progress.cpp
+  driver/output_folder.cpp
   io/cache_info.cpp
 )
 if(MMSIM_HAVE_CUDA)

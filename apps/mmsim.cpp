@@ -1,4 +1,5 @@
-// mmsim command line: run, check, bench, info. Wiring only; the work is in io/ and solver/.
+// mmsim command line: run, check, bench, info. Wiring only; the work is in
+// driver/ (run and bench), io/ (formats) and solver/.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -9,14 +10,16 @@
 #include <unistd.h>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <regex>
 
 #include "io/cache_info.h"
-#include "io/run_scene.h"
-#include "io/run_summary.h"
+#include "driver/bench.h"
+#include "driver/run_scene.h"
+#include "driver/run_summary.h"
 #include "io/scene.h"
 #include "io/scene_setup.h"
-#include "solver/errors.h"
+#include "driver/exit_codes.h"
 
 using namespace mmsim;
 
@@ -43,10 +46,10 @@ void addCommon(CLI::App* cmd, CommonOptions& o) {
 void parseFrameRange(const std::string& text, int& first, int& last) {
     std::smatch m;
     if (!std::regex_match(text, m, std::regex(R"((\d+)(?:-(\d+))?)")))
-        throw Error(ExitCode::Usage, "--frames " + text + ": expected A-B or A, like 10-20");
+        throw Error(ErrorKind::Usage, "--frames " + text + ": expected A-B or A, like 10-20");
     first = std::stoi(m[1]);
     last = m[2].matched ? std::stoi(m[2]) : first;
-    if (last < first) throw Error(ExitCode::Usage, "--frames " + text + ": the last frame comes before the first");
+    if (last < first) throw Error(ErrorKind::Usage, "--frames " + text + ": the last frame comes before the first");
 }
 
 std::string megabytes(std::size_t bytes) {
@@ -63,7 +66,7 @@ std::string outputFolder(std::string pattern, const std::string& name, int wedge
             pattern.replace(at, key.size(), value);
     };
     if (wedge < 0 && pattern.find("{wedge}") != std::string::npos)
-        throw Error(ExitCode::Usage, "-o " + pattern + ": {wedge} needs --wedge");
+        throw Error(ErrorKind::Usage, "-o " + pattern + ": {wedge} needs --wedge");
     replaceAll("{name}", name);
     replaceAll("{wedge}", std::to_string(wedge));
     return pattern;
@@ -97,7 +100,7 @@ void onStopSignal(int) {
         const char msg[] = "mmsim: second signal, exiting now\n";
         ssize_t ignored = write(2, msg, sizeof msg - 1);
         (void)ignored;
-        _exit(int(ExitCode::Interrupted));
+        _exit(exitCodeOf(ErrorKind::Interrupted));
     }
     g_stopRequested = 1;
 }
@@ -129,23 +132,24 @@ int cmdRun(const CommonOptions& o, const RunFlags& flags) {
     ProgressReporter progress(ProgressReporter::parse(flags.progress));
     run.onFrame = [&](const FrameProgress& p) { progress.report(p); };
     RunResult r;
-    ExitCode code = ExitCode::Ok;
+    std::optional<ErrorKind> failure;
     std::string message = "done";
     try {
         runScene(scene, run, r);
     } catch (const Error& e) {
-        code = e.code();
+        failure = e.kind();
         message = e.what();
     } catch (const std::exception& e) {
-        code = ExitCode::SolverFailure;
+        failure = ErrorKind::SolverFailure;
         message = std::string("internal error: ") + e.what();
     }
     progress.finish();
     // The summary goes out whatever happened, unless the folder itself was the problem.
-    const nlohmann::json summary = runSummary(scene, run, r, int(code), message, started);
-    if (code != ExitCode::CannotCreateOutput) writeRunSummary(run.outputDir + "/run.json", summary);
+    const int exitCode = failure ? exitCodeOf(*failure) : kExitOk;
+    const nlohmann::json summary = runSummary(scene, run, r, exitCode, message, started);
+    if (failure != ErrorKind::CannotCreateOutput) writeRunSummary(run.outputDir + "/run.json", summary);
     if (!flags.summary.empty()) writeRunSummary(flags.summary, summary);
-    if (code != ExitCode::Ok) throw Error(code, message);
+    if (failure) throw Error(*failure, message);
     spdlog::info("done: {} frames written to {}, {} steps, {:.2f} s wall", r.framesWritten, run.outputDir, r.steps,
                  r.wallSeconds);
     if (r.framesWritten > 0)
@@ -165,30 +169,21 @@ int cmdInfo(const std::string& path, bool asJson) {
 int cmdBench(const CommonOptions& o, int steps, int warmup, bool asJson) {
     const Scene scene = loadScene(o.scenePath, o.overrides, o.wedge);
     const Backend backend = resolveBackend(o.backend);
-    Simulation sim(buildSetup(scene, backend));
-    sim.initialize();
-    for (int i = 0; i < warmup; ++i) sim.step(sim.chooseTimeStep());
-    synchronize(backend);
-    const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < steps; ++i) sim.step(sim.chooseTimeStep());
-    synchronize(backend);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double msPerStep = 1e3 * seconds / steps;
-    const double particleSteps = double(sim.particles().size()) * steps / seconds;
+    const BenchResult b = benchScene(scene, backend, steps, warmup);
     nlohmann::json r{{"scene", scene.name},
                      {"backend", backendName(backend)},
                      {"device", deviceName(backend)},
-                     {"particles", sim.particles().size()},
-                     {"boundary_particles", sim.boundaryParticles().size()},
-                     {"steps", steps},
-                     {"ms_per_step", msPerStep},
-                     {"particle_steps_per_s", particleSteps}};
+                     {"particles", b.particles},
+                     {"boundary_particles", b.boundaryParticles},
+                     {"steps", b.steps},
+                     {"ms_per_step", b.msPerStep},
+                     {"particle_steps_per_s", b.particleStepsPerSecond}};
     if (asJson)
         std::cout << r.dump() << std::endl;
     else
         std::printf("%s  %s  %d particles (+%d boundary)  %.3f ms/step  %.3g particle-steps/s  [%s]\n",
-                    scene.name.c_str(), backendName(backend), sim.particles().size(), sim.boundaryParticles().size(),
-                    msPerStep, particleSteps, deviceName(backend).c_str());
+                    scene.name.c_str(), backendName(backend), b.particles, b.boundaryParticles, b.msPerStep,
+                    b.particleStepsPerSecond, deviceName(backend).c_str());
     return 0;
 }
 
@@ -242,14 +237,14 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         const int rc = app.exit(e);
-        return rc == 0 ? 0 : int(ExitCode::Usage);
+        return rc == 0 ? 0 : exitCodeOf(ErrorKind::Usage);
     }
     if (!logFile.empty()) {
         try {
             logger->sinks().push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(logFile));
         } catch (const spdlog::spdlog_ex& e) {
             spdlog::error("--log-file {}: {}", logFile, e.what());
-            return int(ExitCode::CannotCreateOutput);
+            return exitCodeOf(ErrorKind::CannotCreateOutput);
         }
     }
     spdlog::set_level(spdlog::level::from_str(logLevel));
@@ -269,15 +264,15 @@ int main(int argc, char** argv) {
         // Scene errors found after parsing (sampling) name the file too, as parse errors do.
         const std::string& scene = *run ? runOpts.scenePath : *check ? checkOpts.scenePath : benchOpts.scenePath;
         const std::string what = e.what();
-        const bool sceneInput = e.code() == ExitCode::InvalidScene || e.code() == ExitCode::MissingInput;
+        const bool sceneInput = e.kind() == ErrorKind::InvalidScene || e.kind() == ErrorKind::MissingInput;
         if (sceneInput && !scene.empty() && what.rfind(scene, 0) != 0)
             spdlog::error("{}: {}", scene, what);
         else
             spdlog::error("{}", what);
-        return int(e.code());
+        return exitCodeOf(e.kind());
     } catch (const std::exception& e) {
         spdlog::error("internal error: {}", e.what());
-        return int(ExitCode::SolverFailure);
+        return exitCodeOf(ErrorKind::SolverFailure);
     }
     return 0;
 }

@@ -35,12 +35,12 @@ void writeFileAtomically(const std::string& path, const std::string& what, const
     std::error_code ec;
     if (!why.empty()) {
         fs::remove(tmp, ec);
-        throw Error(ExitCode::IoError, path + ": cannot write " + what + ": " + why);
+        throw Error(ErrorKind::IoError, path + ": cannot write " + what + ": " + why);
     }
     fs::rename(tmp, path, ec);
     if (ec) {
         fs::remove(tmp, ec);
-        throw Error(ExitCode::IoError, path + ": cannot rename the finished " + what + " into place: " + ec.message());
+        throw Error(ErrorKind::IoError, path + ": cannot rename the finished " + what + " into place: " + ec.message());
     }
 }
 

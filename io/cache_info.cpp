@@ -128,11 +128,11 @@ void formatGrids(std::ostringstream& os, const json& j) {
 json describeCache(const std::string& path) {
     std::error_code ec;
     if (fs::is_directory(path, ec)) return describeFolder(path);
-    if (!fs::exists(path, ec)) throw Error(ExitCode::MissingInput, path + ": no such file or folder");
+    if (!fs::exists(path, ec)) throw Error(ErrorKind::MissingInput, path + ": no such file or folder");
     const std::string ext = fs::path(path).extension().string();
     if (ext == ".h5") return describeParticleFrame(path);
     if (ext == ".vdb") return describeGridFrame(path);
-    throw Error(ExitCode::Usage, path + ": not a cache (expected a .h5 or .vdb frame or a folder of them)");
+    throw Error(ErrorKind::Usage, path + ": not a cache (expected a .h5 or .vdb frame or a folder of them)");
 }
 
 std::string formatCacheInfo(const json& j) {

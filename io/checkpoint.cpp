@@ -67,7 +67,7 @@ void writeGroup(hid_t file, const char* group, const std::map<std::string, std::
 std::map<std::string, std::vector<uint32_t>> readGroup(hid_t file, const char* group, const std::string& path) {
     std::map<std::string, std::vector<uint32_t>> fields;
     H5Id g(H5Gopen2(file, group, H5P_DEFAULT), H5Gclose);
-    if (!g.valid()) throw Error(ExitCode::MissingInput, path + ": not a checkpoint (no /" + group + ")");
+    if (!g.valid()) throw Error(ErrorKind::MissingInput, path + ": not a checkpoint (no /" + group + ")");
     for (const std::string& name : linkNames(g)) {
         H5Id ds(H5Dopen2(g, name.c_str(), H5P_DEFAULT), H5Dclose);
         H5Id space(H5Dget_space(ds), H5Sclose);
@@ -75,7 +75,7 @@ std::map<std::string, std::vector<uint32_t>> readGroup(hid_t file, const char* g
         H5Sget_simple_extent_dims(space, &n, nullptr);
         std::vector<uint32_t> words(n);
         if (n > 0 && H5Dread(ds, H5T_NATIVE_UINT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, words.data()) < 0)
-            throw Error(ExitCode::MissingInput, path + ": unreadable dataset " + group + "/" + name);
+            throw Error(ErrorKind::MissingInput, path + ": unreadable dataset " + group + "/" + name);
         fields[name] = std::move(words);
     }
     return fields;
@@ -129,7 +129,7 @@ Checkpoint readCheckpoint(const std::string& path) {
     } restore{oldFunc, oldData};
 
     H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-    if (!file.valid()) throw Error(ExitCode::MissingInput, path + ": cannot open as HDF5");
+    if (!file.valid()) throw Error(ErrorKind::MissingInput, path + ": cannot open as HDF5");
     Checkpoint c;
     SimulationState& s = c.state;
     const bool complete = readScalarAttribute(file, "frame", H5T_NATIVE_INT, c.frame) &&
@@ -141,14 +141,14 @@ Checkpoint readCheckpoint(const std::string& path) {
                           readScalarAttribute(file, "max_compression", H5T_NATIVE_DOUBLE, s.stats.maxCompression) &&
                           readScalarAttribute(file, "particle_count", H5T_NATIVE_INT, s.particleCount) &&
                           readScalarAttribute(file, "boundary_count", H5T_NATIVE_INT, s.boundaryCount);
-    if (!complete) throw Error(ExitCode::MissingInput, path + ": not a checkpoint (attributes missing)");
+    if (!complete) throw Error(ErrorKind::MissingInput, path + ": not a checkpoint (attributes missing)");
     c.sceneHash = readStringAttribute(file, "scene_hash");
     c.version = readStringAttribute(file, "version");
     s.particles = readGroup(file, "particles", path);
     s.boundary = readGroup(file, "boundary", path);
     const std::string stored = readStringAttribute(file, "checksum");
     if (stored != checksumOf(c))
-        throw Error(ExitCode::MissingInput, path + ": checksum mismatch (stored " + stored + ", computed " +
+        throw Error(ErrorKind::MissingInput, path + ": checksum mismatch (stored " + stored + ", computed " +
                                                 checksumOf(c) + "): the file is corrupt");
     return c;
 }

@@ -30,7 +30,7 @@ private:
 };
 
 inline void check(bool ok, const std::string& path, const std::string& what) {
-    if (!ok) throw Error(ExitCode::IoError, path + ": HDF5 could not " + what);
+    if (!ok) throw Error(ErrorKind::IoError, path + ": HDF5 could not " + what);
 }
 
 inline void writeStringAttribute(hid_t target, const char* name, const std::string& value, const std::string& path) {

@@ -53,7 +53,7 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 void sceneError(const std::string& path, const std::string& what) {
-    throw Error(ExitCode::InvalidScene, path + ": " + what);
+    throw Error(ErrorKind::InvalidScene, path + ": " + what);
 }
 
 ObjectReader::ObjectReader(const nlohmann::json& object, std::string path, nlohmann::json& resolved)

@@ -22,7 +22,7 @@ namespace mmsim {
 namespace {
 
 [[noreturn]] void notAMesh(const std::string& path, long line, const std::string& what) {
-    throw Error(ExitCode::InvalidScene,
+    throw Error(ErrorKind::InvalidScene,
                 "'" + path + "'" + (line > 0 ? " line " + std::to_string(line) : std::string()) + ": " + what);
 }
 
@@ -53,7 +53,7 @@ long countOpenEdges(const std::vector<std::array<unsigned, 3>>& triangles) {
 
 TriangleMesh readObjMesh(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(ExitCode::MissingInput, "cannot open '" + path + "': " + std::strerror(errno));
+    if (!in) throw Error(ErrorKind::MissingInput, "cannot open '" + path + "': " + std::strerror(errno));
     TriangleMesh mesh;
     std::string text;
     long line = 0;
@@ -77,7 +77,7 @@ TriangleMesh readObjMesh(const std::string& path) {
         }
         // vt, vn, g, o, s, usemtl, mtllib, l, p: not needed to fill a volume.
     }
-    if (in.bad()) throw Error(ExitCode::MissingInput, "cannot read '" + path + "': " + std::strerror(errno));
+    if (in.bad()) throw Error(ErrorKind::MissingInput, "cannot read '" + path + "': " + std::strerror(errno));
     if (mesh.triangles.empty())
         notAMesh(path, 0, "holds no faces ('f' statements): not an OBJ mesh");
     mesh.openEdges = countOpenEdges(mesh.triangles);

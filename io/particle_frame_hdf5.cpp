@@ -84,7 +84,7 @@ void writeParticleFrameHdf5(const std::string& path, const ParticleFrame& frame)
 
 ParticleFrame readParticleFrameHdf5(const std::string& path, bool withData) {
     H5Id file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-    if (!file.valid()) throw Error(ExitCode::MissingInput, path + ": cannot open as HDF5");
+    if (!file.valid()) throw Error(ErrorKind::MissingInput, path + ": cannot open as HDF5");
     ParticleFrame f;
     f.sceneName = readStringAttribute(file, "scene");
     f.sceneJson = readStringAttribute(file, "scene_json");

@@ -231,7 +231,7 @@ Scene parseScene(const json& document) {
 void applyOverride(json& document, const std::string& assignment) {
     const auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
-        throw Error(ExitCode::Usage, "--set " + assignment + ": expected path=value, like simulation.fps=30");
+        throw Error(ErrorKind::Usage, "--set " + assignment + ": expected path=value, like simulation.fps=30");
     const std::string path = assignment.substr(0, eq);
     const std::string text = assignment.substr(eq + 1);
     json value = json::parse(text, nullptr, false);
@@ -248,7 +248,7 @@ void applyOverride(json& document, const std::string& assignment) {
         const bool lastKey = k + 1 == keys.size();
         if (node->is_array()) {
             if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos || std::stoul(key) >= node->size())
-                throw Error(ExitCode::Usage, "--set " + path + ": '" + walked + "' is not an element of the array (size " +
+                throw Error(ErrorKind::Usage, "--set " + path + ": '" + walked + "' is not an element of the array (size " +
                                                  std::to_string(node->size()) + ")");
             node = &(*node)[std::stoul(key)];
         } else {
@@ -261,10 +261,10 @@ void applyOverride(json& document, const std::string& assignment) {
 
 void applyWedge(json& document, int wedge) {
     if (!document.contains("wedges") || !document["wedges"].is_array())
-        throw Error(ExitCode::Usage, "--wedge " + std::to_string(wedge) + ": the scene has no \"wedges\" list");
+        throw Error(ErrorKind::Usage, "--wedge " + std::to_string(wedge) + ": the scene has no \"wedges\" list");
     const json& wedges = document["wedges"];
     if (wedge < 0 || std::size_t(wedge) >= wedges.size())
-        throw Error(ExitCode::Usage, "--wedge " + std::to_string(wedge) + ": the scene has " +
+        throw Error(ErrorKind::Usage, "--wedge " + std::to_string(wedge) + ": the scene has " +
                                          std::to_string(wedges.size()) + " wedges (0-" +
                                          std::to_string(int(wedges.size()) - 1) + ")");
     const json patch = wedges[std::size_t(wedge)];
@@ -274,12 +274,12 @@ void applyWedge(json& document, int wedge) {
 
 Scene loadScene(const std::string& path, const std::vector<std::string>& overrides, int wedge) {
     std::ifstream in(path);
-    if (!in) throw Error(ExitCode::MissingInput, path + ": cannot open the scene file");
+    if (!in) throw Error(ErrorKind::MissingInput, path + ": cannot open the scene file");
     json document;
     try {
         document = json::parse(in, nullptr, true, /*ignore_comments=*/true);
     } catch (const json::parse_error& e) {
-        throw Error(ExitCode::InvalidScene, path + ": not valid JSON: " + e.what());
+        throw Error(ErrorKind::InvalidScene, path + ": not valid JSON: " + e.what());
     }
     if (wedge >= 0) applyWedge(document, wedge);
     for (const std::string& o : overrides) applyOverride(document, o);
@@ -287,7 +287,7 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
     try {
         scene = parseScene(document);
     } catch (const Error& e) {
-        throw Error(e.code(), path + ": " + e.what());
+        throw Error(e.kind(), path + ": " + e.what());
     }
     // Mesh files named relative to the scene file, so that a scene and its meshes move together.
     const std::filesystem::path sceneDir = std::filesystem::path(path).parent_path();

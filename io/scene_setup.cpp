@@ -67,7 +67,7 @@ std::vector<Vec3> sampleShape(const ShapeConfig& shape, double dx, const std::st
             mesh = std::make_unique<MeshVolume>(shape);
         } catch (const Error& e) {
             if (key.empty()) throw;
-            throw Error(e.code(), key + ".file: " + e.what());
+            throw Error(e.kind(), key + ".file: " + e.what());
         }
         lo = mesh->lower();
         hi = mesh->upper();

@@ -28,7 +28,7 @@ void initialiseOpenVdb() {
 const FrameField& fieldOf(const ParticleFrame& f, const std::string& name) {
     for (const FrameField& field : f.fields)
         if (field.spec.name == name) return field;
-    throw Error(ExitCode::SolverFailure, "VDB cache: the frame has no '" + name + "' field");
+    throw Error(ErrorKind::SolverFailure, "VDB cache: the frame has no '" + name + "' field");
 }
 
 template <class GridT>
@@ -176,7 +176,7 @@ VdbFileInfo readVdbInfo(const std::string& path) {
         }
         file.close();
     } catch (const openvdb::Exception& e) {
-        throw Error(ExitCode::MissingInput, path + ": cannot read as OpenVDB: " + e.what());
+        throw Error(ErrorKind::MissingInput, path + ": cannot read as OpenVDB: " + e.what());
     }
     return info;
 }

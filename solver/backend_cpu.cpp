@@ -84,7 +84,7 @@ void* deviceAlloc(Backend b, std::size_t bytes) {
     if (bytes == 0) return nullptr;
     if (b == Backend::Cuda) return cuda::alloc(bytes);
     void* p = std::aligned_alloc(64, (bytes + 63) / 64 * 64);
-    if (!p) throw Error(ExitCode::SolverFailure, "out of host memory allocating " + std::to_string(bytes) + " bytes");
+    if (!p) throw Error(ErrorKind::SolverFailure, "out of host memory allocating " + std::to_string(bytes) + " bytes");
     return p;
 }
 

@@ -15,7 +15,7 @@ namespace {
 
 void check(cudaError_t err, const char* what) {
     if (err != cudaSuccess)
-        throw Error(ExitCode::SolverFailure, std::string("CUDA error in ") + what + ": " + cudaGetErrorString(err));
+        throw Error(ErrorKind::SolverFailure, std::string("CUDA error in ") + what + ": " + cudaGetErrorString(err));
 }
 
 /// Scratch memory reused across calls: CUB's temporary storage and the sort's second buffers.
@@ -62,7 +62,7 @@ void* alloc(std::size_t bytes) {
     void* p = nullptr;
     const cudaError_t err = cudaMalloc(&p, bytes);
     if (err != cudaSuccess)
-        throw Error(ExitCode::SolverFailure, "GPU out of memory allocating " + std::to_string(bytes) +
+        throw Error(ErrorKind::SolverFailure, "GPU out of memory allocating " + std::to_string(bytes) +
                                                  " bytes: " + cudaGetErrorString(err));
     return p;
 }
@@ -111,7 +111,7 @@ namespace detail {
 void checkCudaLaunch(const char* name) { check(cudaGetLastError(), name); }
 
 [[noreturn]] void cudaNotCompiled(const char* name) {
-    throw Error(ExitCode::SolverFailure,
+    throw Error(ErrorKind::SolverFailure,
                 std::string("launch '") + name + "' was compiled without nvcc; it cannot run on the GPU");
 }
 }  // namespace detail

@@ -6,7 +6,7 @@
 namespace mmsim {
 namespace {
 [[noreturn]] void unavailable() {
-    throw Error(ExitCode::CudaUnavailable, "this mmsim was built without CUDA; use --backend cpu");
+    throw Error(ErrorKind::CudaUnavailable, "this mmsim was built without CUDA; use --backend cpu");
 }
 }  // namespace
 

@@ -1,29 +1,29 @@
 #pragma once
-// Errors that end a run, each carrying the exit code a farm script acts on (sysexits.h values).
+// Errors that end a run, each with the kind of failure it is; the command line maps kinds to
+// the exit codes a farm script acts on (driver/exit_codes.h).
 #include <stdexcept>
 #include <string>
 
 namespace mmsim {
 
-enum class ExitCode : int {
-    Ok = 0,
-    Usage = 64,               // bad command line
-    InvalidScene = 65,        // the scene file parses but is not a valid scene, or does not parse
-    MissingInput = 66,        // a named input file does not exist or cannot be read
-    CudaUnavailable = 69,     // --backend cuda asked for, no usable GPU or no CUDA build
-    SolverFailure = 70,       // NaN, explosion, time step collapse, a CUDA error mid-run
-    CannotCreateOutput = 73,  // output folder cannot be created, holds another scene's caches, or is locked
-    IoError = 74,             // a write failed (disk full, permission)
-    Interrupted = 75,         // SIGTERM / SIGINT: checkpoint written, safe to requeue with --resume
+enum class ErrorKind {
+    Usage,               // bad command line
+    InvalidScene,        // the scene file parses but is not a valid scene, or does not parse
+    MissingInput,        // a named input file does not exist or cannot be read
+    CudaUnavailable,     // the CUDA backend asked for, no usable GPU or no CUDA build
+    SolverFailure,       // NaN, explosion, time step collapse, a CUDA error mid-run
+    CannotCreateOutput,  // output folder cannot be created, holds another scene's caches, or is locked
+    IoError,             // a write failed (disk full, permission)
+    Interrupted,         // SIGTERM / SIGINT: checkpoint written, safe to requeue with --resume
 };
 
 class Error : public std::runtime_error {
 public:
-    Error(ExitCode code, const std::string& message) : std::runtime_error(message), code_(code) {}
-    ExitCode code() const { return code_; }
+    Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+    ErrorKind kind() const { return kind_; }
 
 private:
-    ExitCode code_;
+    ErrorKind kind_;
 };
 
 }  // namespace mmsim

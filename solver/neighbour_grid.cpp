@@ -15,7 +15,7 @@ NeighbourGrid::NeighbourGrid(Backend backend, Vec3 lower, Vec3 upper, float cell
     dims_ = Int3{cells(lower.x, upper.x), cells(lower.y, upper.y), cells(lower.z, upper.z)};
     const long long n = cellCount();
     if (n > (1ll << 31))
-        throw Error(ExitCode::InvalidScene, "the domain holds " + std::to_string(n) +
+        throw Error(ErrorKind::InvalidScene, "the domain holds " + std::to_string(n) +
                                                 " neighbour cells; at most 2^31 are allowed (shrink the domain "
                                                 "or increase simulation.particle_spacing)");
     cellStart_.resize(std::size_t(n));

@@ -24,7 +24,7 @@ void ParticleStore::addField(const FieldSpec& spec) {
     auto it = fields_.find(spec.name);
     if (it != fields_.end()) {
         if (it->second.spec.components != spec.components || it->second.spec.type != spec.type)
-            throw Error(ExitCode::SolverFailure, "field '" + spec.name + "' declared twice with different layouts");
+            throw Error(ErrorKind::SolverFailure, "field '" + spec.name + "' declared twice with different layouts");
         return;
     }
     Field f{spec, DeviceArray<uint32_t>(backend_, std::size_t(capacity_) * spec.components)};
@@ -33,14 +33,14 @@ void ParticleStore::addField(const FieldSpec& spec) {
 
 const FieldSpec& ParticleStore::spec(const std::string& name) const {
     auto it = fields_.find(name);
-    if (it == fields_.end()) throw Error(ExitCode::SolverFailure, "no particle field '" + name + "'");
+    if (it == fields_.end()) throw Error(ErrorKind::SolverFailure, "no particle field '" + name + "'");
     return it->second.spec;
 }
 
 void ParticleStore::checkWidth(const std::string& name, std::size_t bytes) const {
     const FieldSpec& s = spec(name);
     if (bytes != std::size_t(s.components) * 4)
-        throw Error(ExitCode::SolverFailure, "field '" + name + "' viewed with the wrong element width");
+        throw Error(ErrorKind::SolverFailure, "field '" + name + "' viewed with the wrong element width");
 }
 
 void ParticleStore::resize(int count) {
@@ -80,7 +80,7 @@ void ParticleStore::permute(const uint32_t* permutation) {
 void ParticleStore::uploadWords(const std::string& name, const std::vector<uint32_t>& words) {
     const FieldSpec& s = spec(name);
     if (words.size() != std::size_t(size_) * s.components)
-        throw Error(ExitCode::SolverFailure, "upload of '" + name + "' with the wrong length");
+        throw Error(ErrorKind::SolverFailure, "upload of '" + name + "' with the wrong length");
     copyHostToDevice(backend_, fields_.at(name).data.data(), words.data(), words.size() * 4);
 }
 
@@ -101,7 +101,7 @@ std::vector<float> ParticleStore::downloadFloats(const std::string& name) const 
 void ParticleStore::uploadFloats(const std::string& name, const std::vector<float>& values) {
     const FieldSpec& s = spec(name);
     if (values.size() != std::size_t(size_) * s.components)
-        throw Error(ExitCode::SolverFailure, "upload of '" + name + "' with the wrong length");
+        throw Error(ErrorKind::SolverFailure, "upload of '" + name + "' with the wrong length");
     copyHostToDevice(backend_, fields_.at(name).data.data(), values.data(), values.size() * 4);
 }
 

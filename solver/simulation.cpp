@@ -168,7 +168,7 @@ float Simulation::chooseTimeStep() {
     const float emax = reduceMax(backend_, compression, n);
     if (emax > stats_.maxCompression) stats_.maxCompression = emax;
     auto fail = [&](const std::string& what) {
-        throw Error(ExitCode::SolverFailure, "numerical failure at t = " + formatNumber(time_) + " s: " + what);
+        throw Error(ErrorKind::SolverFailure, "numerical failure at t = " + formatNumber(time_) + " s: " + what);
     };
     if (!std::isfinite(vmax) || !std::isfinite(amax) || !(emax < INFINITY))
         fail("non-finite " + (!std::isfinite(vmax)   ? describeWorst("velocity", speed_)
@@ -269,11 +269,11 @@ std::map<std::string, std::vector<uint32_t>> fieldsOf(const ParticleStore& store
 void restoreFields(ParticleStore& store, int count, const std::map<std::string, std::vector<uint32_t>>& fields,
                    const char* what) {
     if (fields.size() != store.fieldNames().size())
-        throw Error(ExitCode::SolverFailure, std::string("the saved state's ") + what + " fields are not this scene's");
+        throw Error(ErrorKind::SolverFailure, std::string("the saved state's ") + what + " fields are not this scene's");
     store.resize(count);
     for (const auto& [name, words] : fields) {
         if (!store.has(name) || words.size() != std::size_t(count) * std::size_t(store.spec(name).components))
-            throw Error(ExitCode::SolverFailure, std::string("the saved state's ") + what + " field '" + name +
+            throw Error(ErrorKind::SolverFailure, std::string("the saved state's ") + what + " field '" + name +
                                                      "' does not fit this scene");
         store.uploadWords(name, words);
     }

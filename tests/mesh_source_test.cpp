@@ -90,11 +90,11 @@ std::set<Key> latticeKeys(const std::vector<Vec3>& pts, double dx) {
     return keys;
 }
 
-std::string errorOf(const std::string& path, ExitCode code) {
+std::string errorOf(const std::string& path, ErrorKind kind) {
     try {
         readObjMesh(path);
     } catch (const Error& e) {
-        CHECK(e.code() == code);
+        CHECK(e.kind() == kind);
         return e.what();
     }
     FAIL("the file was read as a mesh: " << path);
@@ -152,24 +152,24 @@ TEST_CASE("a mesh cube of quads fills exactly the lattice points of the box", "[
         sampleShape(mesh, dx);
         FAIL("a 1e15-particle mesh was accepted");
     } catch (const Error& e) {
-        CHECK(e.code() == ExitCode::InvalidScene);
+        CHECK(e.kind() == ErrorKind::InvalidScene);
         CHECK_THAT(std::string(e.what()), Catch::Contains("simulation.particle_spacing") && Catch::Contains("at most"));
     }
 }
 
 TEST_CASE("files that are not meshes are refused with the file and line named", "[unit][mesh]") {
-    CHECK_THAT(errorOf((scratchDir() / "no_such.obj").string(), ExitCode::MissingInput),
+    CHECK_THAT(errorOf((scratchDir() / "no_such.obj").string(), ErrorKind::MissingInput),
                Catch::Contains("cannot open") && Catch::Contains("no_such.obj"));
-    CHECK_THAT(errorOf(writeFile("prose.obj", "This is a README,\nnot a mesh.\n"), ExitCode::InvalidScene),
+    CHECK_THAT(errorOf(writeFile("prose.obj", "This is a README,\nnot a mesh.\n"), ErrorKind::InvalidScene),
                Catch::Contains("prose.obj") && Catch::Contains("no faces"));
-    CHECK_THAT(errorOf(writeFile("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), ExitCode::InvalidScene),
+    CHECK_THAT(errorOf(writeFile("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), ErrorKind::InvalidScene),
                Catch::Contains("line 4") && Catch::Contains("face index 4 is outside the 3 vertices"));
-    CHECK_THAT(errorOf(writeFile("short.obj", "v 0 0\n"), ExitCode::InvalidScene),
+    CHECK_THAT(errorOf(writeFile("short.obj", "v 0 0\n"), ErrorKind::InvalidScene),
                Catch::Contains("line 1") && Catch::Contains("three finite numbers"));
-    CHECK_THAT(errorOf(writeFile("nan.obj", "v 0 nan 0\n"), ExitCode::InvalidScene), Catch::Contains("line 1"));
-    CHECK_THAT(errorOf(writeFile("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"), ExitCode::InvalidScene),
+    CHECK_THAT(errorOf(writeFile("nan.obj", "v 0 nan 0\n"), ErrorKind::InvalidScene), Catch::Contains("line 1"));
+    CHECK_THAT(errorOf(writeFile("word.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"), ErrorKind::InvalidScene),
                Catch::Contains("line 4") && Catch::Contains("not a number"));
-    CHECK_THAT(errorOf(writeFile("binary.obj", std::string("PK\x03\x04\0\0\x14", 7)), ExitCode::InvalidScene),
+    CHECK_THAT(errorOf(writeFile("binary.obj", std::string("PK\x03\x04\0\0\x14", 7)), ErrorKind::InvalidScene),
                Catch::Contains("binary data"));
 }
 
@@ -192,7 +192,7 @@ TEST_CASE("a scene's mesh file is found beside the scene and its errors name the
         buildSetup(missing, Backend::Cpu);
         FAIL("a missing mesh was accepted");
     } catch (const Error& e) {
-        CHECK(e.code() == ExitCode::MissingInput);
+        CHECK(e.kind() == ErrorKind::MissingInput);
         CHECK_THAT(std::string(e.what()), Catch::StartsWith("sources[0].file: cannot open") && Catch::Contains("absent.obj"));
     }
 }

@@ -79,7 +79,7 @@ TEST_CASE("a failed frame write is an I/O error and leaves nothing behind", "[io
         writeParticleFrameHdf5((dir / "x.0000.h5").string(), sampleFrame());
         FAIL("the write succeeded");
     } catch (const Error& e) {
-        CHECK(e.code() == ExitCode::IoError);
+        CHECK(e.kind() == ErrorKind::IoError);
         CHECK(std::string(e.what()).find("x.0000.h5") != std::string::npos);
     }
     CHECK_FALSE(fs::exists(dir));

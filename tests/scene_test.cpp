@@ -23,7 +23,7 @@ std::string errorOf(const json& j) {
     try {
         parseScene(j);
     } catch (const Error& e) {
-        CHECK(e.code() == ExitCode::InvalidScene);
+        CHECK(e.kind() == ErrorKind::InvalidScene);
         return e.what();
     }
     FAIL("scene was accepted");

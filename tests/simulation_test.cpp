@@ -81,7 +81,7 @@ TEST_CASE("a non-finite velocity stops the run as a solver failure", "[unit][sol
         sim.chooseTimeStep();
         FAIL("no failure reported");
     } catch (const Error& e) {
-        CHECK(e.code() == ExitCode::SolverFailure);
+        CHECK(e.kind() == ErrorKind::SolverFailure);
         CHECK(std::string(e.what()).find("non-finite velocity") != std::string::npos);
     }
 }
@@ -104,7 +104,7 @@ void checkExplosion(const char* name, std::size_t index, float value, const std:
     } catch (const Error& e) {
         const std::string what = e.what();
         INFO(what);
-        CHECK(e.code() == ExitCode::SolverFailure);
+        CHECK(e.kind() == ErrorKind::SolverFailure);
         CHECK(what.find(message) != std::string::npos);
         CHECK(what.find("particle id " + std::to_string(id) + " ") != std::string::npos);
     }

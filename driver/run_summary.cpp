@@ -1,4 +1,4 @@
-#include "io/run_summary.h"
+#include "driver/run_summary.h"
 
 #include <spdlog/spdlog.h>
 

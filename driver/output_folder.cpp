@@ -1,4 +1,4 @@
-#include "io/output_folder.h"
+#include "driver/output_folder.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -17,10 +17,10 @@ namespace mmsim {
 OutputLock::OutputLock(const std::string& dir) {
     const std::string path = (std::filesystem::path(dir) / ".mmsim.lock").string();
     fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw Error(ExitCode::CannotCreateOutput, path + ": cannot create the lock file");
+    if (fd_ < 0) throw Error(ErrorKind::CannotCreateOutput, path + ": cannot create the lock file");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
         ::close(fd_);
-        throw Error(ExitCode::CannotCreateOutput,
+        throw Error(ErrorKind::CannotCreateOutput,
                     dir + ": another mmsim run is writing into this folder (" + path + " is locked)");
     }
 }
@@ -65,7 +65,7 @@ std::string existingSceneHash(const std::string& dir, const std::string& name) {
 void checkOwnership(const std::string& dir, const std::string& name, const std::string& hash, bool force) {
     const std::string existing = existingSceneHash(dir, name);
     if (existing.empty() || existing == hash || force) return;
-    throw Error(ExitCode::CannotCreateOutput,
+    throw Error(ErrorKind::CannotCreateOutput,
                 dir + ": holds caches of scene '" + name + "' with other settings (scene hash " + existing +
                     ", this run " + hash + "); pass --force to overwrite them, or choose another folder");
 }

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "io/run_scene.h"
+#include "driver/run_scene.h"
 
 namespace mmsim {
 

@@ -1,4 +1,4 @@
-#include "io/progress.h"
+#include "driver/progress.h"
 
 #include <spdlog/spdlog.h>
 #include <unistd.h>

@@ -1,11 +1,13 @@
 #pragma once
-// The frame loop of `mmsim run` and `mmsim bench`: builds the solver for a scene, steps to
-// each frame time and writes the frames asked for.
+// The frame loop of `mmsim run`: steps the scene's solver to each frame time, writes the frames
+// asked for, checkpoints on its cadence and stops cleanly on a signal. The layer between the
+// solver and the command line; io/ holds only the formats it writes.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "io/progress.h"
+#include "driver/progress.h"
 #include "io/scene.h"
 #include "solver/simulation.h"
 
@@ -13,6 +15,10 @@ namespace mmsim {
 
 /// "auto" | "cpu" | "cuda" -> a backend; "cuda" without a GPU is exit 69, "auto" falls back.
 Backend resolveBackend(const std::string& requested);
+
+/// The solver of a scene on a backend, initialised (densities and accelerations of the first
+/// state): what `mmsim run` and `mmsim bench` both step.
+std::unique_ptr<Simulation> startSimulation(const Scene& scene, Backend backend);
 
 struct RunOptions {
     std::string outputDir;
@@ -22,7 +28,7 @@ struct RunOptions {
     bool resume = false;  // continue from the newest valid checkpoint in outputDir
     bool force = false;   // write into a folder that holds another scene's (or settings') caches
     const volatile int* stop = nullptr;  // set by a signal: checkpoint and stop after this step
-    std::function<void(const FrameProgress&)> onFrame;  // after each frame (io/progress.h reports it)
+    std::function<void(const FrameProgress&)> onFrame;  // after each frame (driver/progress.h reports it)
 };
 
 struct RunResult {

@@ -1,4 +1,4 @@
-#include "io/run_scene.h"
+#include "driver/run_scene.h"
 
 #include <spdlog/spdlog.h>
 
@@ -9,7 +9,7 @@
 
 #include "io/checkpoint.h"
 #include "io/frame_writer.h"
-#include "io/output_folder.h"
+#include "driver/output_folder.h"
 #include "io/particle_frame.h"
 #include "io/scene_setup.h"
 #include "io/vdb_cache.h"
@@ -96,8 +96,16 @@ Backend resolveBackend(const std::string& requested) {
     if (requested == "cpu") return Backend::Cpu;
     const bool gpu = cudaAvailable();
     if (requested == "cuda" && !gpu)
-        throw Error(ExitCode::CudaUnavailable, "--backend cuda: no usable CUDA device (" + deviceName(Backend::Cuda) + ")");
+        throw Error(ErrorKind::CudaUnavailable, "--backend cuda: no usable CUDA device (" + deviceName(Backend::Cuda) + ")");
     return gpu ? Backend::Cuda : Backend::Cpu;
+}
+
+std::unique_ptr<Simulation> startSimulation(const Scene& scene, Backend backend) {
+    auto sim = std::make_unique<Simulation>(buildSetup(scene, backend));
+    spdlog::info("scene '{}': {} particles, {} boundary particles, backend {} ({})", scene.name, sim->particles().size(),
+                 sim->boundaryParticles().size(), backendName(backend), deviceName(backend));
+    sim->initialize();
+    return sim;
 }
 
 std::vector<std::string> cachedFieldNames(const Scene& scene) {
@@ -111,13 +119,13 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     namespace fs = std::filesystem;
     const int lastFrame = options.lastFrame < 0 ? scene.simulation.frames : options.lastFrame;
     if (options.firstFrame > lastFrame || lastFrame > scene.simulation.frames)
-        throw Error(ExitCode::Usage, "--frames " + std::to_string(options.firstFrame) + "-" + std::to_string(lastFrame) +
+        throw Error(ErrorKind::Usage, "--frames " + std::to_string(options.firstFrame) + "-" + std::to_string(lastFrame) +
                                          ": must lie within 0-" + std::to_string(scene.simulation.frames) +
                                          " (simulation.frames)");
     std::error_code ec;
     fs::create_directories(options.outputDir, ec);
     if (ec || !fs::is_directory(options.outputDir))
-        throw Error(ExitCode::CannotCreateOutput, options.outputDir + ": cannot create the output folder: " + ec.message());
+        throw Error(ErrorKind::CannotCreateOutput, options.outputDir + ": cannot create the output folder: " + ec.message());
 
     const auto start = std::chrono::steady_clock::now();
     const std::string sceneJson = scene.resolved.dump();
@@ -125,10 +133,8 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     const OutputLock lock(options.outputDir);
     removeStaleTemporaries(options.outputDir);
     checkOwnership(options.outputDir, scene.name, result.sceneHash, options.force);
-    Simulation sim(buildSetup(scene, options.backend));
-    spdlog::info("scene '{}': {} particles, {} boundary particles, backend {} ({})", scene.name, sim.particles().size(),
-                 sim.boundaryParticles().size(), backendName(options.backend), deviceName(options.backend));
-    sim.initialize();
+    const std::unique_ptr<Simulation> simulation = startSimulation(scene, options.backend);
+    Simulation& sim = *simulation;
     if (options.resume)
         result.resumedFrom = resumeFromCheckpoint(sim, options.outputDir, scene.name, result.sceneHash,
                                                   options.firstFrame > 0 ? options.firstFrame : lastFrame);
@@ -229,7 +235,7 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
             // written; a resume steps on from it exactly as this run would have.
             writeCheckpointAfter(frame - 1);
             writer.finish();
-            throw Error(ExitCode::Interrupted, "stopped by a signal at t = " + std::to_string(sim.time()) +
+            throw Error(ErrorKind::Interrupted, "stopped by a signal at t = " + std::to_string(sim.time()) +
                                                    " s; checkpoint written, rerun with --resume to continue");
         }
         const double ms = 1e3 * secondsSince(frameStart);
