@@ -47,17 +47,19 @@ find_package(Catch2 2 REQUIRED)
 
 # Sources that launch kernels through solver/launch.h: nvcc compiles them when CUDA is on so
 # that each launch is instantiated as a CUDA kernel; g++ compiles them otherwise.
+# Every module in modules/ launches kernels: a new module is new files there, found by the glob.
+file(GLOB MODULE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/modules/*_module.cpp)
 set(DEVICE_SOURCES
   solver/particle_store.cpp
   solver/neighbour_grid.cpp
-  solver/wcsph_module.cpp
-  solver/stress_module.cpp
-  solver/fixed_module.cpp
   solver/simulation.cpp
   solver/field_sampler.cpp
+  ${MODULE_SOURCES}
 )
 set(HOST_SOURCES
   solver/backend_cpu.cpp
+  solver/parameters.cpp
+  modules/registry.cpp
   io/json_reader.cpp
   io/scene.cpp
   io/scene_setup.cpp

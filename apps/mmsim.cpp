@@ -77,8 +77,12 @@ int cmdCheck(const CommonOptions& o) {
     const SimulationSetup setup = buildSetup(scene, Backend::Cpu);
     nlohmann::json report;
     report["scene"] = scene.resolved;
-    std::vector<std::string> modules;
-    for (const auto& m : Simulation::makeModules(setup)) modules.push_back(m->name());
+    // The modules the scene runs, with what each adds per particle (its fields and scratch).
+    nlohmann::json modules = nlohmann::json::array();
+    for (const Simulation::ActiveModule& m : Simulation::makeModules(setup))
+        modules.push_back({{"name", m.spec->name},
+                           {"summary", m.spec->summary},
+                           {"bytes_per_particle", Simulation::bytesPerParticle(m)}});
     report["modules"] = modules;
     report["particles"] = setup.position.size();
     report["boundary_particles"] = setup.boundaryPosition.size();

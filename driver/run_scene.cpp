@@ -108,13 +108,6 @@ std::unique_ptr<Simulation> startSimulation(const Scene& scene, Backend backend)
     return sim;
 }
 
-std::vector<std::string> cachedFieldNames(const Scene& scene) {
-    std::vector<std::string> names = {field::position, field::velocity, field::density, field::pressure,
-                                      field::mass,     field::id,       field::material};
-    for (const std::string& f : scene.output.particleFields) names.push_back(f);
-    return names;
-}
-
 void runScene(const Scene& scene, const RunOptions& options, RunResult& result) {
     namespace fs = std::filesystem;
     const int lastFrame = options.lastFrame < 0 ? scene.simulation.frames : options.lastFrame;

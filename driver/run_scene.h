@@ -53,8 +53,4 @@ struct RunResult {
 /// it did (the run summary).
 void runScene(const Scene& scene, const RunOptions& options, RunResult& result);
 
-/// Fields written to the particle cache of every frame: the core set and the scene's
-/// output.particle_fields.
-std::vector<std::string> cachedFieldNames(const Scene& scene);
-
 }  // namespace mmsim

@@ -25,21 +25,6 @@ const char* typeName(const nlohmann::json& v) {
 }
 }  // namespace
 
-bool Range::contains(double v) const {
-    if (!std::isfinite(v)) return false;
-    const bool aboveLo = loOpen ? v > lo : v >= lo;
-    const bool belowHi = hiOpen ? v < hi : v <= hi;
-    return aboveLo && belowHi;
-}
-
-std::string Range::describe() const {
-    const bool noLo = lo <= -1e299, noHi = hi >= 1e299;
-    if (noLo && noHi) return "finite";
-    if (noHi) return std::string(loOpen ? "> " : ">= ") + formatNumber(lo);
-    if (noLo) return std::string(hiOpen ? "< " : "<= ") + formatNumber(hi);
-    return std::string("in ") + (loOpen ? "(" : "[") + formatNumber(lo) + ", " + formatNumber(hi) + (hiOpen ? ")" : "]");
-}
-
 std::size_t editDistance(const std::string& a, const std::string& b) {
     std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
     for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -201,6 +186,24 @@ std::vector<std::string> ObjectReader::stringList(const std::string& key, const 
     }
     resolved_[key] = out;
     return out;
+}
+
+void ObjectReader::read(const ParameterSpec& spec, ParameterValues& values) {
+    const double fallback = spec.computedDefault ? spec.computedDefault(values) : spec.fallback;
+    switch (spec.type) {
+        case ParameterType::Number:
+            values.setNumber(spec.key, spec.required ? number(spec.key, spec.range) : number(spec.key, fallback, spec.range));
+            break;
+        case ParameterType::Integer:
+            values.setNumber(spec.key, spec.required ? integer(spec.key, spec.range)
+                                                     : integer(spec.key, int(fallback), spec.range));
+            break;
+        case ParameterType::Boolean: values.setNumber(spec.key, boolean(spec.key, fallback != 0.0) ? 1.0 : 0.0); break;
+        case ParameterType::Choice:
+            values.setChoice(spec.key, spec.required ? choice(spec.key, spec.choices)
+                                                     : choice(spec.key, spec.fallbackChoice, spec.choices));
+            break;
+    }
 }
 
 const nlohmann::json& ObjectReader::child(const std::string& key, nlohmann::json::value_t type) {

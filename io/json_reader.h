@@ -8,20 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace mmsim {
+#include "solver/parameters.h"
 
-/// An allowed interval, printed in error messages ("> 0", "in [0, 90)").
-struct Range {
-    double lo = -1e300, hi = 1e300;
-    bool loOpen = false, hiOpen = false;
-    static Range positive() { return {0.0, 1e300, true, false}; }
-    static Range nonNegative() { return {0.0, 1e300, false, false}; }
-    static Range any() { return {}; }
-    static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-    static Range open(double lo, double hi) { return {lo, hi, true, true}; }
-    bool contains(double v) const;
-    std::string describe() const;
-};
+namespace mmsim {
 
 /// Levenshtein distance, for "did you mean" hints.
 std::size_t editDistance(const std::string& a, const std::string& b);
@@ -49,6 +38,9 @@ public:
     /// A list of strings from `allowed`; `fallback` when the key is absent.
     std::vector<std::string> stringList(const std::string& key, const std::vector<std::string>& allowed,
                                         const std::vector<std::string>& fallback = {});
+
+    /// Reads a declared key into `values`: its type, default (or computed default) and range.
+    void read(const ParameterSpec& spec, ParameterValues& values);
 
     /// The raw value of a nested object or array, marked as read; its reader is the caller's.
     const nlohmann::json& child(const std::string& key, nlohmann::json::value_t type);

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "io/json_reader.h"
+#include "modules/registry.h"
 #include "solver/errors.h"
 
 namespace mmsim {
@@ -41,46 +42,55 @@ ShapeConfig readShape(ObjectReader& r) {
     return s;
 }
 
-MaterialConfig readMaterial(const std::string& name, const json& j, const std::string& path, json& out) {
+/// The modules whose keys a scene turns on (solver/module.h KeysOn), in registration order:
+/// decided from the raw document, before any key is read, so that the readers below know
+/// which keys exist.
+std::vector<const ModuleSpec*> modulesOn(const json& document) {
+    std::vector<std::string> kinds;
+    std::vector<const json*> objects[3];  // materials, sources, boundaries
+    auto collect = [&](const char* key, std::vector<const json*>& into) {
+        if (!document.is_object() || !document.contains(key)) return;
+        for (const json& item : document.at(key))
+            if (item.is_object()) into.push_back(&item);
+    };
+    collect("materials", objects[0]);
+    collect("sources", objects[1]);
+    collect("boundaries", objects[2]);
+    for (const json* m : objects[0])
+        if (m->contains("kind") && m->at("kind").is_string()) kinds.push_back(m->at("kind").get<std::string>());
+    std::vector<const ModuleSpec*> on;
+    for (const ModuleSpec& spec : registeredModules()) {
+        bool isOn = spec.keysOn == KeysOn::Always;
+        if (spec.keysOn == KeysOn::ForKinds)
+            for (const std::string& k : kinds) isOn = isOn || std::count(spec.kinds.begin(), spec.kinds.end(), k) > 0;
+        if (spec.keysOn == KeysOn::WhenGiven) {
+            const std::vector<ParameterSpec>* keys[3] = {&spec.materialKeys, &spec.sourceKeys, &spec.boundaryKeys};
+            for (int where = 0; where < 3; ++where)
+                for (const json* o : objects[where])
+                    for (const ParameterSpec& p : *keys[where]) isOn = isOn || o->contains(p.key);
+        }
+        if (isOn) on.push_back(&spec);
+    }
+    return on;
+}
+
+/// Reads the keys the modules that are on declare for this kind of object.
+void readModuleKeys(ObjectReader& r, const std::vector<const ModuleSpec*>& modules,
+                    std::vector<ParameterSpec> ModuleSpec::*keys, const std::string& kind, ParameterValues& values) {
+    for (const ModuleSpec* m : modules)
+        for (const ParameterSpec& p : m->*keys)
+            if (p.appliesTo(kind)) r.read(p, values);
+}
+
+MaterialConfig readMaterial(const std::string& name, const json& j, const std::string& path, json& out,
+                            const std::vector<const ModuleSpec*>& modules) {
     ObjectReader r(j, path, out);
     MaterialConfig m;
     m.name = name;
-    m.kind = r.choice("kind", {"fluid", "elastic", "plastic", "granular"});
-    m.density = r.number("density", Range::positive());
-    m.speedOfSound = r.number("speed_of_sound", 0.0, Range::nonNegative());
-    m.viscosity = r.number("viscosity", 0.0, Range::nonNegative());
-    if (m.kind == "fluid") {
-        m.artificialViscosity = r.number("artificial_viscosity", 0.05, Range::closed(0.0, 10.0));
-    } else {
-        // Solids: Young's modulus and Poisson's ratio give K and G (7); plastic and granular
-        // materials add the Drucker-Prager constants (3, 4) from phi, psi and k_c.
-        m.artificialViscosity = r.number("artificial_viscosity", 0.1, Range::closed(0.0, 10.0));
-        m.youngsModulus = r.number("youngs_modulus", Range::positive());
-        m.poissonRatio = r.number("poisson_ratio", Range::open(-1.0, 0.5));
-        m.artificialStress = r.number("artificial_stress", 0.3, Range::closed(0.0, 1.0));
-        // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
-        if (m.kind == "granular")
-            m.stressOperators = r.choice("stress_operators", "sph", {"sph"});
-        else
-            m.stressOperators = r.choice("stress_operators", "sph", {"sph", "quadratic_fit"});
-        if (m.kind == "plastic") {
-            m.cohesion = r.number("cohesion", Range::positive());
-            m.frictionAngle = r.number("friction_angle", 0.0, Range{0.0, 90.0, false, true});
-        } else if (m.kind == "granular") {
-            m.frictionAngle = r.number("friction_angle", Range{0.0, 90.0, true, true});
-            m.cohesion = r.number("cohesion", 0.0, Range::nonNegative());
-            // The paper: dry sand is return-mapped; cohesive wet sand is not.
-            m.returnMapping = r.boolean("return_mapping", m.cohesion == 0.0);
-            m.tensionCracking = r.boolean("tension_cracking", true);
-        }
-        if (m.kind != "elastic") {
-            m.dilatancyAngle = r.number("dilatancy_angle", 0.0, Range{0.0, 90.0, false, true});
-            if (m.dilatancyAngle > m.frictionAngle)
-                sceneError(path + ".dilatancy_angle", "= " + std::to_string(m.dilatancyAngle) +
-                                                          " must not exceed friction_angle (" +
-                                                          std::to_string(m.frictionAngle) + ")");
-        }
-    }
+    m.kind = r.choice("kind", materialKinds());
+    readModuleKeys(r, modules, &ModuleSpec::materialKeys, m.kind, m.values);
+    for (const ModuleSpec* spec : modules)
+        if (spec->checkMaterial) spec->checkMaterial(m.kind, m.values, path);
     r.finish();
     return m;
 }
@@ -115,21 +125,29 @@ SimulationConfig readSimulation(const json& j, json& out) {
 }  // namespace
 
 /// The output block. Defaults follow the scene: a density grid always, a concentration grid
-/// per material where there is more than one; nothing the scene does not have can be asked for.
-static void readOutput(ObjectReader& r, Scene& scene) {
+/// per material where there is more than one, and the grids its modules write by default;
+/// nothing the scene does not have can be asked for.
+static void readOutput(ObjectReader& r, Scene& scene, const std::vector<const ModuleSpec*>& modules) {
     OutputConfig& o = scene.output;
     o.particles = r.boolean("particles", true);
     o.boundary = r.boolean("boundary", false);
-    const bool solids = std::any_of(scene.materials.begin(), scene.materials.end(),
-                                    [](const MaterialConfig& m) { return m.kind != "fluid"; });
-    std::vector<std::string> fields = {"acceleration"};
-    if (solids) fields.push_back("stress");
-    o.particleFields = r.stringList("particle_fields", fields);
+    std::vector<std::string> fields;
+    for (const FieldSpec& f : coreFieldSpecs())
+        if (f.exported == FieldExport::OnRequest) fields.push_back(f.name);
     std::vector<std::string> grids = {"density", "vel"}, defaults = {"density"};
     if (scene.materials.size() > 1) {
         grids.push_back("concentration");
         defaults.push_back("concentration");
     }
+    for (const ModuleSpec* m : modules) {
+        for (const FieldSpec& f : m->particleFields)
+            if (f.exported == FieldExport::OnRequest) fields.push_back(f.name);
+        for (const GridSpec& g : m->grids) {
+            grids.push_back(g.name);
+            if (g.byDefault) defaults.push_back(g.name);
+        }
+    }
+    o.particleFields = r.stringList("particle_fields", fields);
     o.grids = r.stringList("grids", grids, defaults);
     o.voxelSize = r.number("voxel_size", scene.simulation.particleSpacing, Range::positive());
     o.halfFloat = r.boolean("half_float", false);
@@ -147,11 +165,13 @@ Scene parseScene(const json& document) {
     if (!std::regex_match(scene.name, std::regex("[A-Za-z0-9_.-]+")))
         sceneError("name", "= \"" + scene.name + "\" must be letters, digits, '_', '.' or '-' (it names the cache files)");
     scene.simulation = readSimulation(top.child("simulation", json::value_t::object), out["simulation"]);
+    const std::vector<const ModuleSpec*> modules = modulesOn(document);
+    for (const ModuleSpec* m : modules) scene.modules.push_back(m->name);
 
     const json& materials = top.child("materials", json::value_t::object);
     if (materials.empty()) sceneError("materials", "must name at least one material");
     for (auto it = materials.begin(); it != materials.end(); ++it)
-        scene.materials.push_back(readMaterial(it.key(), it.value(), "materials." + it.key(), out["materials"][it.key()]));
+        scene.materials.push_back(readMaterial(it.key(), it.value(), "materials." + it.key(), out["materials"][it.key()], modules));
 
     const json& sources = top.child("sources", json::value_t::array);
     out["sources"] = json::array();
@@ -173,8 +193,7 @@ Scene parseScene(const json& document) {
         s.velocity = r.vec3("velocity", Vec3d{0.0, 0.0, 0.0});
         s.rotation = r.vec3("rotation", Vec3d{0.0, 0.0, 0.0});
         s.angularVelocity = r.vec3("angular_velocity", Vec3d{0.0, 0.0, 0.0});
-        s.hydrostatic = r.choice("initial_pressure", "zero", {"zero", "hydrostatic"}) == "hydrostatic";
-        s.fixed = r.boolean("fixed", false);
+        readModuleKeys(r, modules, &ModuleSpec::sourceKeys, "", s.values);
         r.finish();
         scene.sources.push_back(s);
         out["sources"].push_back(item);
@@ -195,8 +214,7 @@ Scene parseScene(const json& document) {
                                                "\"); a sphere, cylinder or mesh is an obstacle: mode \"solid\"");
             b.openSides = b.mode == "container" ? r.stringList("open", kSides) : std::vector<std::string>{};
             b.layers = r.integer("layers", 3, Range::closed(1, 10));
-            b.viscosity = r.number("viscosity", 0.0, Range::closed(0.0, 10.0));
-            b.friction = r.number("friction", 0.0, Range::closed(0.0, 10.0));
+            readModuleKeys(r, modules, &ModuleSpec::boundaryKeys, "", b.values);
             r.finish();
             scene.boundaries.push_back(b);
             out["boundaries"].push_back(item);
@@ -221,7 +239,7 @@ Scene parseScene(const json& document) {
         const bool given = top.has("output");
         ObjectReader r(given ? top.child("output", json::value_t::object) : kEmpty, "output", outputOut);
         if (!given) top.known("output");
-        readOutput(r, scene);
+        readOutput(r, scene, modules);
         r.finish();
     }
     top.finish();
@@ -298,6 +316,17 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
     for (SourceConfig& s : scene.sources) resolve(s.shape);
     for (BoundaryConfig& b : scene.boundaries) resolve(b.shape);
     return scene;
+}
+
+std::vector<std::string> cachedFieldNames(const Scene& scene) {
+    std::vector<std::string> names;
+    for (const FieldSpec& f : coreFieldSpecs())
+        if (f.exported == FieldExport::Always) names.push_back(f.name);
+    for (const std::string& m : scene.modules)
+        for (const FieldSpec& f : moduleSpec(m).particleFields)
+            if (f.exported == FieldExport::Always) names.push_back(f.name);
+    for (const std::string& f : scene.output.particleFields) names.push_back(f);
+    return names;
 }
 
 }  // namespace mmsim

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "solver/parameters.h"
+
 namespace mmsim {
 
 using Vec3d = std::array<double, 3>;
@@ -22,23 +24,11 @@ struct ShapeConfig {
     Vec3d translate{};       // mesh; also the point it rotates and spins about
 };
 
+/// A material: its kind and the values of the keys its modules declare (modules/*.cpp).
 struct MaterialConfig {
     std::string name;
-    std::string kind;              // "fluid" | "elastic" | "plastic" | "granular"
-    double density = 0.0;          // rest density rho0, kg/m^3
-    double speedOfSound = 0.0;     // c0, m/s; resolved from the scene when not given
-    double artificialViscosity = 0.0;  // Monaghan alpha
-    double viscosity = 0.0;        // kinematic viscosity nu, m^2/s
-    // Solids (elastic, plastic, granular).
-    double youngsModulus = 0.0;    // E, Pa
-    double poissonRatio = 0.0;     // nu
-    double frictionAngle = 0.0;    // phi, degrees
-    double dilatancyAngle = 0.0;   // psi, degrees
-    double cohesion = 0.0;         // k_c, Pa
-    bool returnMapping = false;    // granular: stress scaling onto the cone
-    bool tensionCracking = false;  // granular: no tension beyond the cone's apex
-    double artificialStress = 0.0; // epsilon of Monaghan's artificial stress
-    std::string stressOperators = "sph";  // "sph" sums or "quadratic_fit" (kernels/solid_operators.h)
+    std::string kind;  // one of materialKinds(): "fluid" | "elastic" | "plastic" | "granular"
+    ParameterValues values;
 };
 
 struct SourceConfig {
@@ -46,10 +36,9 @@ struct SourceConfig {
     std::string material;
     int materialIndex = 0;
     Vec3d velocity{};
-    Vec3d rotation{};          // orientation, degrees about x, then y, then z, around the shape's centre
-    Vec3d angularVelocity{};   // rad/s about the shape's centre, added to velocity
-    bool hydrostatic = false;  // start at the hydrostatic pressure of the source's own depth
-    bool fixed = false;        // particles held still (clamps, supports that carry stress)
+    Vec3d rotation{};         // orientation, degrees about x, then y, then z, around the shape's centre
+    Vec3d angularVelocity{};  // rad/s about the shape's centre, added to velocity
+    ParameterValues values;   // the modules' source keys (initial_pressure, fixed, temperature, ...)
 };
 
 struct BoundaryConfig {
@@ -57,8 +46,7 @@ struct BoundaryConfig {
     std::string mode;                    // "container" (walls around the box) | "solid" (filled)
     std::vector<std::string> openSides;  // container sides left open: "+x", "-x", "+y", ...
     int layers = 3;
-    double viscosity = 0.0;              // Monaghan alpha against this boundary; 0 = free slip
-    double friction = 0.0;               // Coulomb friction coefficient mu against this boundary
+    ParameterValues values;              // the modules' boundary keys (viscosity, friction, temperature, ...)
 };
 
 struct SimulationConfig {
@@ -87,6 +75,7 @@ struct OutputConfig {
 
 struct Scene {
     std::string name;
+    std::vector<std::string> modules;  // names of the modules whose keys the scene turned on
     SimulationConfig simulation;
     std::vector<MaterialConfig> materials;  // sorted by name; a particle's material is an index
     std::vector<SourceConfig> sources;
@@ -109,5 +98,9 @@ void applyWedge(nlohmann::json& document, int wedge);
 /// Reads a scene file (exit 66 if missing, 65 if it does not parse), applies a wedge (when
 /// wedge >= 0) and then the overrides, and parses it. Error messages start with the file name.
 Scene loadScene(const std::string& path, const std::vector<std::string>& overrides, int wedge = -1);
+
+/// The particle fields a scene's frames hold: those every frame has, those its modules always
+/// write, and what output.particle_fields adds.
+std::vector<std::string> cachedFieldNames(const Scene& scene);
 
 }  // namespace mmsim

@@ -8,6 +8,7 @@
 #include "io/json_reader.h"
 #include "io/mesh_source.h"
 #include "kernels/sph_kernel.h"
+#include "modules/registry.h"
 #include "solver/errors.h"
 
 namespace mmsim {
@@ -139,7 +140,14 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     // Each lattice particle stands for one cell of the lattice: V = dx^3, m = rho0 dx^3.
     const float latticeVolume = float(sim.particleSpacing * sim.particleSpacing * sim.particleSpacing);
 
-    std::vector<int> sourceOf;  // source index of each particle, for the initial pressure
+    for (const std::string& name : scene.modules) s.modules.push_back(&moduleSpec(name));
+    for (const MaterialConfig& m : scene.materials) {
+        s.materialKinds.push_back(m.kind);
+        s.materialValues.push_back(m.values);
+    }
+    for (const SourceConfig& src : scene.sources) s.sourceValues.push_back(src.values);
+    for (const BoundaryConfig& b : scene.boundaries) s.boundaryValues.push_back(b.values);
+
     for (const SourceConfig& src : scene.sources) {
         const std::string key = "sources[" + std::to_string(&src - scene.sources.data()) + "]";
         std::vector<Vec3> pts = sampleShape(src.shape, sim.particleSpacing, key);
@@ -147,8 +155,9 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             sceneError(key,
                        "holds no particle at simulation.particle_spacing = " + std::to_string(sim.particleSpacing) +
                            " m: the shape is smaller than one spacing");
-        sourceOf.insert(sourceOf.end(), pts.size(), int(&src - scene.sources.data()));
-        const float rho0 = float(scene.materials[std::size_t(src.materialIndex)].density);
+        s.sourceOf.insert(s.sourceOf.end(), pts.size(), uint32_t(&src - scene.sources.data()));
+        const float rho0 = float(scene.materials[std::size_t(src.materialIndex)].values.number("density"));
+        const bool fixed = src.values.flag("fixed");
         const Vec3 centre = toVec3(shapeCentre(src.shape));
         const Mat3 R = rotationFromDegrees(src.rotation);
         const Vec3 omega = toVec3(src.angularVelocity);
@@ -161,21 +170,18 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
             // u = u0 + omega x (x - c): a rigid spin about the shape's centre.
             const Vec3 spin{omega.y * r.z - omega.z * r.y, omega.z * r.x - omega.x * r.z, omega.x * r.y - omega.y * r.x};
             s.position.push_back(p);
-            s.velocity.push_back(src.fixed ? Vec3{0, 0, 0} : toVec3(src.velocity) + spin);
+            s.velocity.push_back(fixed ? Vec3{0, 0, 0} : toVec3(src.velocity) + spin);
             s.mass.push_back(rho0 * latticeVolume);
             s.density.push_back(rho0);
             s.material.push_back(uint32_t(src.materialIndex));
         }
     }
-    if (std::any_of(scene.sources.begin(), scene.sources.end(), [](const SourceConfig& c) { return c.fixed; }))
-        for (int source : sourceOf) s.fixed.push_back(scene.sources[std::size_t(source)].fixed ? 1u : 0u);
     for (const BoundaryConfig& b : scene.boundaries) {
-        const std::vector<Vec3> pts =
-            sampleBoundary(b, sim.particleSpacing, "boundaries[" + std::to_string(&b - scene.boundaries.data()) + "]");
+        const std::size_t index = std::size_t(&b - scene.boundaries.data());
+        const std::vector<Vec3> pts = sampleBoundary(b, sim.particleSpacing, "boundaries[" + std::to_string(index) + "]");
         s.boundaryPosition.insert(s.boundaryPosition.end(), pts.begin(), pts.end());
         s.boundaryVolume.insert(s.boundaryVolume.end(), pts.size(), latticeVolume);
-        s.boundaryViscosity.insert(s.boundaryViscosity.end(), pts.size(), float(b.viscosity));
-        s.boundaryFriction.insert(s.boundaryFriction.end(), pts.size(), float(b.friction));
+        s.boundaryOf.insert(s.boundaryOf.end(), pts.size(), uint32_t(index));
     }
 
     // Bounds of everything, for the domain and for the speed of sound.
@@ -214,50 +220,49 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     const float expected = std::max({fall, fastest, 0.1f});
 
     for (const MaterialConfig& m : scene.materials) {
-        FluidMaterial f{};
+        const ParameterValues& v = m.values;
+        const double rho0 = v.number("density");
+        const bool liquid = m.kind == "fluid";
+        WcsphMaterial f{};
         SolidMaterial solid{};
+        solid.model = liquid ? SolidModel::None : m.kind == "elastic" ? SolidModel::Elastic : SolidModel::DruckerPrager;
         solid.jaumann = 1;
         f.pressureFloor = 0.0f;
         float bulkSpeed = 0.0f;
-        if (m.kind != "fluid") {
-            const double E = m.youngsModulus, nu = m.poissonRatio;
-            solid.model = m.kind == "elastic" ? 1 : 2;
-            solid.shearModulus = float(E / (2.0 * (1.0 + nu)));
-            solid.bulkModulus = float(E / (3.0 * (1.0 - 2.0 * nu)));
-            const DruckerPrager dp = druckerPragerConstants(m.frictionAngle * kDegree, m.dilatancyAngle * kDegree, m.cohesion);
+        if (!liquid) {
+            const double E = v.number("youngs_modulus"), nu = v.number("poisson_ratio");
+            const bool plastic = solid.model == SolidModel::DruckerPrager;
+            solid.shearModulus = float(shearModulusOf(E, nu));
+            solid.bulkModulus = float(bulkModulusOf(E, nu));
+            const DruckerPrager dp = plastic ? druckerPragerConstants(v.number("friction_angle") * kDegree,
+                                                                      v.number("dilatancy_angle") * kDegree,
+                                                                      v.number("cohesion"))
+                                             : druckerPragerConstants(0.0, 0.0, 0.0);
             solid.alpha = dp.alpha;
             solid.beta = dp.beta;
             solid.cohesion = dp.gammaC;
-            solid.returnMapping = m.returnMapping ? 1 : 0;
-            solid.artificialStress = float(m.artificialStress);
-            solid.quadraticFit = m.stressOperators == "quadratic_fit" ? 1 : 0;
-            f.solidPairs = solid.quadraticFit;
-            // Solids may carry tension, except granular matter beyond its cone's apex (tension
-            // cracking: p >= -gamma_c / (3 alpha), so p >= 0 for cohesionless sand).
+            solid.returnMapping = m.kind == "granular" && v.flag("return_mapping") ? 1 : 0;
+            solid.artificialStress = float(v.number("artificial_stress"));
+            solid.quadraticFit = v.choice("stress_operators") == "quadratic_fit" ? 1 : 0;
+            f.quadraticFitPairs = solid.quadraticFit;
+            // Solids may carry tension, except granular matter beyond its cone's apex.
             f.pressureFloor = -3.0e38f;
-            if (m.kind == "granular" && m.tensionCracking) f.pressureFloor = -solid.cohesion / (3.0f * solid.alpha);
-            // The equation of state is the solid's volumetric law: its bulk modulus rho0 c0^2 is
-            // K, c0 = sqrt(K / rho0), unless that breaks the weak-compressibility bound c0 >=
-            // 10 u_max (a soft jelly). The time step must resolve the faster P wave.
-            bulkSpeed = std::max(10.0f * expected, float(std::sqrt(solid.bulkModulus / m.density)));
+            if (m.kind == "granular" && v.flag("tension_cracking")) f.pressureFloor = tensionCrackingPressure(solid);
+            bulkSpeed = solidSoundSpeed(solid.bulkModulus, rho0, expected);
         }
-        f.restDensity = float(m.density);
-        f.eosExponent = m.kind == "fluid" ? 7 : 1;
-        f.soundSpeed = m.speedOfSound > 0.0 ? float(m.speedOfSound) : m.kind == "fluid" ? 10.0f * expected : bulkSpeed;
-        // Fastest wave: sound in a liquid; in a solid the P wave of bulk rho0 c0^2 and shear G.
-        solid.waveSpeed = std::sqrt(f.soundSpeed * f.soundSpeed + 4.0f / 3.0f * solid.shearModulus / f.restDensity);
+        f.restDensity = float(rho0);
+        f.eosExponent = liquid ? 7 : 1;
+        const double c0 = v.number("speed_of_sound");
+        f.soundSpeed = c0 > 0.0 ? float(c0) : liquid ? weaklyCompressibleSoundSpeed(expected) : bulkSpeed;
+        solid.waveSpeed = pWaveSpeed(f.soundSpeed, solid.shearModulus, f.restDensity);
         s.maxSignalSpeed = std::max(s.maxSignalSpeed, solid.waveSpeed);
-        f.taitStiffness = f.restDensity * f.soundSpeed * f.soundSpeed / float(f.eosExponent);
-        // Granular matter: the density where the pressure floor binds, rho0 (floor / B + 1)^(1 /
-        // gamma). (Liquids keep their dilation: delta-SPH diffuses it away, and a floor there
-        // speeds the dam-break front by 2 %.)
-        f.densityFloor = m.kind == "granular" && f.pressureFloor > -1e37f
-                             ? f.restDensity * std::pow(std::max(0.0f, f.pressureFloor / f.taitStiffness + 1.0f),
-                                                        1.0f / float(f.eosExponent))
-                             : 0.0f;
-        f.artificialViscosity = float(m.artificialViscosity);
-        f.kinematicViscosity = float(m.viscosity);
-        f.densityDiffusion = m.kind == "fluid" ? float(sim.deltaSph) : 0.0f;
+        f.taitStiffness = taitStiffnessOf(f.restDensity, f.soundSpeed, f.eosExponent);
+        // Granular matter: a density floor where the pressure floor binds. (Liquids keep their
+        // dilation: delta-SPH diffuses it away, and a floor there speeds the dam-break front by 2 %.)
+        f.densityFloor = m.kind == "granular" && f.pressureFloor > -1e37f ? taitDensityAt(f, f.pressureFloor) : 0.0f;
+        f.artificialViscosity = float(v.number("artificial_viscosity"));
+        f.kinematicViscosity = float(v.number("viscosity"));
+        f.densityDiffusion = liquid ? float(sim.deltaSph) : 0.0f;
         s.materials.push_back(f);
         s.solids.push_back(solid);
     }
@@ -269,13 +274,12 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
         const Vec3 down = (1.0f / g) * s.gravity;
         std::vector<float> top(scene.sources.size(), 1e30f);
         for (std::size_t i = 0; i < s.position.size(); ++i)
-            top[std::size_t(sourceOf[i])] = std::min(top[std::size_t(sourceOf[i])], dot(s.position[i], down));
+            top[s.sourceOf[i]] = std::min(top[s.sourceOf[i]], dot(s.position[i], down));
         for (std::size_t i = 0; i < s.position.size(); ++i) {
-            if (!scene.sources[std::size_t(sourceOf[i])].hydrostatic) continue;
-            const FluidMaterial& m = s.materials[s.material[i]];
-            const float depth = dot(s.position[i], down) - top[std::size_t(sourceOf[i])] + 0.5f * s.particleSpacing;
-            const float p = m.restDensity * g * depth;
-            s.density[i] = m.restDensity * std::pow(p / m.taitStiffness + 1.0f, 1.0f / float(m.eosExponent));
+            if (scene.sources[s.sourceOf[i]].values.choice("initial_pressure") != "hydrostatic") continue;
+            const WcsphMaterial& m = s.materials[s.material[i]];
+            const float depth = dot(s.position[i], down) - top[s.sourceOf[i]] + 0.5f * s.particleSpacing;
+            s.density[i] = taitDensityAt(m, m.restDensity * g * depth);
         }
     }
     return s;

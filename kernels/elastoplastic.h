@@ -12,10 +12,16 @@
 
 namespace mmsim {
 
-/// Per-material constants of the stress model; model 0 means the material carries no
-/// deviatoric stress (a fluid).
+/// The stress model of a material.
+enum class SolidModel : int {
+    None,           // no deviatoric stress (a liquid)
+    Elastic,        // Hooke's law with the Jaumann rate
+    DruckerPrager,  // elastoplastic: plastic and granular materials
+};
+
+/// Per-material constants of the stress model.
 struct SolidMaterial {
-    int model;             // 0 none, 1 elastic, 2 Drucker-Prager (plastic, granular)
+    SolidModel model;
     float shearModulus;    // G = E / (2 (1 + nu)) (7)
     float bulkModulus;     // K = E / (3 (1 - 2 nu)) (7)
     float alpha, beta;     // Drucker-Prager friction and dilatancy constants (Chen et al. 2012)
@@ -27,6 +33,18 @@ struct SolidMaterial {
     int quadraticFit;      // 1: the quadratic fit of kernels/solid_operators.h (stress_operators
                            // "quadratic_fit"); 0: the SPH sums of kernels/sph_stress_operators.h
 };
+
+/// Lame's shear modulus and the bulk modulus from Young's modulus E and Poisson's ratio nu (7).
+inline double shearModulusOf(double E, double nu) { return E / (2.0 * (1.0 + nu)); }
+inline double bulkModulusOf(double E, double nu) { return E / (3.0 * (1.0 - 2.0 * nu)); }
+
+/// Speed of the P wave of a solid whose volumetric law has sound speed c0 and whose shear
+/// modulus is G: sqrt(c0^2 + 4 G / (3 rho0)); the fastest wave the time step must resolve.
+inline float pWaveSpeed(float c0, float G, float rho0) { return std::sqrt(c0 * c0 + 4.0f / 3.0f * G / rho0); }
+
+/// Tension cracking: a granular material carries no tension beyond its cone's apex,
+/// p >= -gamma_c / (3 alpha) (0 for cohesionless sand).
+inline float tensionCrackingPressure(const SolidMaterial& m) { return -m.cohesion / (3.0f * m.alpha); }
 
 /// Drucker-Prager constants in 3D from friction angle phi, dilatancy psi (radians) and cohesion
 /// k_c (Pa), Chen et al. 2012 (the paper's appendix B).
@@ -50,7 +68,7 @@ MM_INLINE SymTensor deviatoricStressRate(const SolidMaterial& m, const SymTensor
                                          const Mat3& spin) {
     const SymTensor eDot = deviatoric(epsDot);
     SymTensor rate = (2.0f * m.shearModulus) * eDot;
-    if (m.model == 2) {
+    if (m.model == SolidModel::DruckerPrager) {
         const float sqrtJ2 = sqrtf(0.5f * ddot(s, s));
         const float f = sqrtJ2 - 3.0f * m.alpha * p - m.cohesion;
         if (f > 0.0f && sqrtJ2 > 0.0f) {
@@ -67,7 +85,7 @@ MM_INLINE SymTensor deviatoricStressRate(const SolidMaterial& m, const SymTensor
 /// Return mapping of Bui et al. 2008 for granular material: a stress outside the cone
 /// sqrt J2 <= 3 alpha p + gamma_c is scaled back onto it (stress scaling); a state beyond the
 /// apex (no confining pressure left) loses its deviatoric stress. Tension cracking, the shift of
-/// the hydrostatic part back to the apex, acts on the pressure (see FluidMaterial's floor).
+/// the hydrostatic part back to the apex, acts on the pressure (see WcsphMaterial's floor).
 MM_INLINE SymTensor returnToYieldCone(const SolidMaterial& m, const SymTensor& s, float p) {
     const float limit = 3.0f * m.alpha * p + m.cohesion;
     if (limit <= 0.0f) return SymTensor{0, 0, 0, 0, 0, 0};
@@ -90,7 +108,7 @@ struct StressUpdateArgs {
 /// taken at the half step by a midpoint predictor (the paper's "s and S at the half-time step").
 MM_INLINE void updateDeviatoricStress(int i, const StressUpdateArgs& a) {
     const SolidMaterial m = a.solids[a.material[i]];
-    if (m.model == 0) return;
+    if (m.model == SolidModel::None) return;
     const Mat3 L = a.gradient[i];
     const SymTensor epsDot = symmetricPart(L);
     Mat3 spin;

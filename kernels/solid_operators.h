@@ -186,8 +186,8 @@ struct SolidOperatorArgs {
 MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     SolidOperatorRows B{};
     const uint32_t mi = a.material[i];
-    if (a.solids[mi].model == 0 || !a.solids[mi].quadraticFit) {
-        a.gradient[i] = a.solids[mi].model == 0 ? zeroMat3()
+    if (a.solids[mi].model == SolidModel::None || !a.solids[mi].quadraticFit) {
+        a.gradient[i] = a.solids[mi].model == SolidModel::None ? zeroMat3()
                                                 : sphVelocityGradient(i, a.position, a.velocity, a.mass, a.density,
                                                                       a.material, a.grid, a.kernel);
         if (a.rows) {
@@ -324,7 +324,7 @@ struct SolidForceArgs {
 /// and 0 otherwise, it repels a pair that closes in as strongly, and leaves the lattice alone.
 MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     const uint32_t mi = a.material[i];
-    if (a.solids[mi].model == 0) return;
+    if (a.solids[mi].model == SolidModel::None) return;
     if (!a.solids[mi].quadraticFit) {
         a.acceleration[i] += sphStressDivergence(i, a.position, a.mass, a.density, a.material, a.stress,
                                                  a.artificial, a.grid, a.kernel, a.spacingKernel);

@@ -3,16 +3,20 @@
 // state, symmetric pressure forces, Monaghan's artificial viscosity, Morris' laminar viscosity,
 // gravity, and particle boundaries whose pressure is extrapolated from the fluid (Adami, Hu &
 // Adams 2012), so that a wall carries the hydrostatic pressure of the water against it.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "kernels/walls.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
+#include "kernels/tensor.h"
 
 namespace mmsim {
 
-/// Per-material constants the fluid pass reads; one entry per scene material.
-struct FluidMaterial {
+/// Per-material constants of the WCSPH pass (equation of state, viscosities, density
+/// diffusion); one entry per scene material, liquid or solid.
+struct WcsphMaterial {
     float restDensity;          // rho0 (kg/m^3)
     int eosExponent;            // gamma: 7 for liquids (Tait), 1 for solids (linear)
     float taitStiffness;        // B = rho0 c0^2 / gamma (Pa)
@@ -24,8 +28,8 @@ struct FluidMaterial {
     float pressureFloor;        // p >= floor: 0 for liquids (a free surface must not pull), the cone
                                 // apex for granular tension cracking, -FLT_MAX for elastic solids
     float densityFloor;         // granular: the density at the pressure floor (0: none)
-    int solidPairs;             // 1: a solid, whose pairs within the material take their pressure
-                                // force and continuity from kernels/solid_operators.h
+    int quadraticFitPairs;      // 1: a quadratic-fit solid, whose pairs within the material take
+                                // their pressure force and continuity from kernels/solid_operators.h
 };
 
 /// Tait equation (Becker & Teschner 2007): p = B ((rho / rho0)^gamma - 1), gamma = 7 for
@@ -33,12 +37,31 @@ struct FluidMaterial {
 /// of Gray et al. 2001: with gamma = 7 the tension a solid can carry saturates at -B = -K / 7,
 /// and a jelly landing on a corner tears apart. The power is written as products so that both
 /// backends round it the same way.
-MM_INLINE float taitPressure(const FluidMaterial& m, float rho) {
+MM_INLINE float taitPressure(const WcsphMaterial& m, float rho) {
     const float r = rho / m.restDensity;
     const float r2 = r * r;
     const float rg = m.eosExponent == 7 ? r2 * r2 * r2 * r : r;
     const float p = m.taitStiffness * (rg - 1.0f);
     return p > m.pressureFloor ? p : m.pressureFloor;
+}
+
+/// B = rho0 c0^2 / gamma, so that the Tait bulk modulus at rest, rho0 c0^2, has sound speed c0.
+inline float taitStiffnessOf(float rho0, float c0, int gamma) { return rho0 * c0 * c0 / float(gamma); }
+
+/// The Tait equation solved for the density at pressure p: rho0 (p / B + 1)^(1 / gamma), and
+/// 0 below the pressure -B where no density gives p (for the hydrostatic initial state and the
+/// granular density floor).
+inline float taitDensityAt(const WcsphMaterial& m, float p) {
+    return m.restDensity * std::pow(std::max(0.0f, p / m.taitStiffness + 1.0f), 1.0f / float(m.eosExponent));
+}
+
+/// Weak compressibility: c0 = 10 u_max keeps density variations near 1 % (model.md section 1).
+inline float weaklyCompressibleSoundSpeed(float expectedSpeed) { return 10.0f * expectedSpeed; }
+
+/// A solid's c0 is sqrt(K / rho0), so that its Tait bulk modulus rho0 c0^2 is K, unless that
+/// breaks the weak-compressibility bound (a soft jelly).
+inline float solidSoundSpeed(float bulkModulus, double rho0, float expectedSpeed) {
+    return std::max(weaklyCompressibleSoundSpeed(expectedSpeed), float(std::sqrt(bulkModulus / rho0)));
 }
 
 struct DensityRateArgs {
@@ -47,7 +70,7 @@ struct DensityRateArgs {
     const float* mass;
     const float* density;
     const uint32_t* material;
-    const FluidMaterial* materials;
+    const WcsphMaterial* materials;
     GridView grid;
     BoundaryView boundary;
     KernelParams kernel;
@@ -78,7 +101,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
-    const FluidMaterial mi = a.materials[a.material[i]];
+    const WcsphMaterial mi = a.materials[a.material[i]];
     const float ratioi = rhoi / mi.restDensity;
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
@@ -90,19 +113,19 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const float rhoj = a.density[j];
         const float Vj = a.mass[j] / rhoj;
         const bool samePair = a.material[j] == a.material[i];
-        if (!(samePair && mi.solidPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
+        if (!(samePair && mi.quadraticFitPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
         const float ratioj = rhoj / a.materials[a.material[j]].restDensity;
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
         if (samePair)
             diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
     });
-    if (a.boundary.count > 0 && !mi.solidPairs)  // the fit holds the walls of a solid's own pairs
+    if (a.boundary.count > 0 && !mi.quadraticFitPairs)  // the fit holds the walls of a solid's own pairs
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             divergence += a.boundary.volume[b] * dot(vi, cubicGradW(a.kernel, xib, sqrtf(r2)));
         });
-    if (mi.solidPairs) {
+    if (mi.quadraticFitPairs) {
         const Mat3& G = a.solidGradient[i];
         divergence -= G.m[0][0] + G.m[1][1] + G.m[2][2];
     }
@@ -117,8 +140,8 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
 /// otherwise bank a dilation no pressure reflects, and a grain that lands on a wall from such a
 /// state meets no pressure until it is deep inside the wall.
 MM_INLINE void updateDensityPressure(int i, float* density, const float* rate, float* pressure,
-                                     const uint32_t* material, const FluidMaterial* materials, float dt) {
-    const FluidMaterial m = materials[material[i]];
+                                     const uint32_t* material, const WcsphMaterial* materials, float dt) {
+    const WcsphMaterial m = materials[material[i]];
     float rho = density[i] + dt * rate[i];
     if (rho < m.densityFloor) rho = m.densityFloor;
     density[i] = rho;
@@ -132,7 +155,7 @@ struct ForceArgs {
     const float* density;
     const float* pressure;
     const uint32_t* material;
-    const FluidMaterial* materials;
+    const WcsphMaterial* materials;
     GridView grid;
     BoundaryView boundary;
     KernelParams kernel;
@@ -166,7 +189,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
     const float pi = a.pressure[i];
-    const FluidMaterial mi = a.materials[a.material[i]];
+    const WcsphMaterial mi = a.materials[a.material[i]];
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
     const float pri = pi / (rhoi * rhoi);
@@ -176,14 +199,14 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         if (r2 == 0.0f) return;  // self
         const float r = sqrtf(r2);
         const Vec3 grad = cubicGradW(a.kernel, xij, r);
-        const FluidMaterial mj = a.materials[a.material[j]];
+        const WcsphMaterial mj = a.materials[a.material[j]];
         const float rhoj = a.density[j];
         const Vec3 vij = vi - a.velocity[j];
         const float alpha = 0.5f * (mi.artificialViscosity + mj.artificialViscosity);
         const float c = 0.5f * (mi.soundSpeed + mj.soundSpeed);
         const float Pi = artificialViscosity(alpha, c, 0.5f * (rhoi + rhoj), h, vij, xij, r2);
         // A solid's own pairs carry their pressure in the total stress (solid_operators.h).
-        const bool solidPair = mi.solidPairs && a.material[j] == a.material[i];
+        const bool solidPair = mi.quadraticFitPairs && a.material[j] == a.material[i];
         const float pressureTerm = solidPair ? 0.0f : pri + a.pressure[j] / (rhoj * rhoj);
         acc -= (a.mass[j] * (pressureTerm + Pi)) * grad;
         const float nu = mi.kinematicViscosity + mj.kinematicViscosity;
@@ -195,7 +218,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         float mu = 0.0f;
         // A solid with the fit takes the walls' push, and its friction, from its stress
         // (solid_operators.h); only the walls' artificial viscosity is left to this pass.
-        const bool pushes = !mi.solidPairs;
+        const bool pushes = !mi.quadraticFitPairs;
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float r = sqrtf(r2);
@@ -224,7 +247,7 @@ struct WallPressureArgs {
     const float* density;
     const float* pressure;
     const uint32_t* material;
-    const FluidMaterial* materials;
+    const WcsphMaterial* materials;
     GridView grid;  // of the simulated particles
     KernelParams kernel;
     Vec3 gravity;
@@ -243,7 +266,7 @@ MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
     Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
         const float w = cubicW(a.kernel, sqrtf(r2));
-        const FluidMaterial m = a.materials[a.material[f]];
+        const WcsphMaterial m = a.materials[a.material[f]];
         sumW += w;
         sumP += a.pressure[f] * w;
         sumB += m.taitStiffness * w;

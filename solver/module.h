@@ -1,52 +1,98 @@
 #pragma once
-// A physics module: the fields it needs and what it does at fixed points of the step. A scene
-// turns on only the modules it uses, so a scene without (say) heat has no temperature array
-// and runs no heat kernel. A new module is a new pair of files plus one line where the scene
-// builder decides which modules a scene needs.
+// A physics module owns its part of a scene end to end: the scene keys it reads, the particle
+// and boundary fields it allocates (and which of them reach the caches and checkpoints), the
+// render grids it can sample, its time-step limit, and what it does at fixed points of the
+// step. It is declared once, as a ModuleSpec in its own files, and registered with one line in
+// modules/modules.def; readers, writers, `mmsim check` and `mmsim keys` loop over what is
+// registered. A scene turns on only the modules its materials, sources and boundaries use.
 //
 // The step (solver/simulation.cpp), kick-drift-kick:
 //   v += dt/2 a;  x += dt v;  sort + neighbour grid;
 //   computeKinematics (velocity gradients, which the densities may need)
-//   computeState   (densities, pressures, mixture properties, stresses)
-//   addForces      (the first module, WCSPH, writes a; the others add to it)
+//   computeState      (densities, pressures, mixture properties, stresses)
+//   addForces         (in ForceRole order: the one Writes module sets a, Adds modules add to
+//                      it, Constrains modules (held particles) override it last)
 //   v += dt/2 a;
-//   endStep        (stress, phase and heat updates at the new state)
+//   endStep           (stress, phase and heat updates at the new state)
+// Modules couple only through named fields of the particle store: a module that needs another's
+// result reads the field by name (kernels get null where the scene does not have it).
+#include <cstddef>
+#include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "kernels/sph_kernel.h"
 #include "kernels/tensor.h"
-#include "kernels/wcsph.h"
+#include "kernels/walls.h"
+#include "solver/parameters.h"
 #include "solver/particle_store.h"
 
 namespace mmsim {
 
+struct SimulationSetup;
+
 struct StepContext {
     Backend backend;
     ParticleStore& particles;
+    ParticleStore& boundaryParticles;  // the walls' own fields, by name
     GridView grid;
     BoundaryView boundary;
     KernelParams kernel;
     Vec3 gravity;
     double time;  // at the end of the step being taken
     float dt;
-    /// Set by the stress module in computeKinematics: (grad u)_i of solid particles, whose
-    /// continuity equation takes its trace (kernels/solid_operators.h); null without solids.
-    const Mat3* solidVelocityGradient = nullptr;
 };
 
 class Module {
 public:
     virtual ~Module() = default;
-    virtual std::string name() const = 0;
-    virtual std::vector<FieldSpec> fields() const { return {}; }
     virtual void computeKinematics(StepContext&) {}
     virtual void computeState(StepContext&) {}
     virtual void addForces(StepContext&) {}
     virtual void endStep(StepContext&) {}
     /// The largest time step this module's physics allows (viscous, elastic-wave, diffusion).
     virtual float maxTimeStep(const StepContext&) const { return std::numeric_limits<float>::infinity(); }
+    /// Bytes per particle of the arrays the module keeps for itself within a step.
+    virtual std::size_t scratchBytesPerParticle() const { return 0; }
+};
+
+/// What a module does to the acceleration in addForces; the solver runs Writes, then Adds,
+/// then Constrains, whatever the registration order.
+enum class ForceRole { None, Writes, Adds, Constrains };
+
+/// When a module's scene keys are read (and the module considered on).
+enum class KeysOn {
+    Always,     // every scene (the WCSPH core, held particles)
+    ForKinds,   // a material of one of its kinds is in the scene (solids)
+    WhenGiven,  // any of its keys is given in a material, source or boundary (heat)
+};
+
+/// A render grid a module can sample: the mass-weighted SPH average sum m A W / sum m W of one
+/// of its scalar particle fields at each voxel centre.
+struct GridSpec {
+    std::string name;   // the grid's name in the .vdb (Houdini's and Blender's names)
+    std::string field;  // the particle field it averages
+    std::string units;
+    bool byDefault = false;  // written unless output.grids says otherwise
+};
+
+struct ModuleSpec {
+    std::string name;
+    std::string summary;  // one line: what it simulates, for `mmsim check` and the docs
+    KeysOn keysOn = KeysOn::Always;
+    std::vector<std::string> kinds;  // material kinds this module brings
+    ForceRole forces = ForceRole::None;
+    std::vector<ParameterSpec> materialKeys, sourceKeys, boundaryKeys;
+    std::vector<FieldSpec> particleFields, boundaryFields;
+    std::vector<GridSpec> grids;
+    /// Rules between a material's keys ("dilatancy_angle must not exceed friction_angle");
+    /// throws a scene error naming the key under `path`.
+    std::function<void(const std::string& kind, const ParameterValues&, const std::string& path)> checkMaterial;
+    /// Whether a scene whose keys turned this module on needs it running (default: yes).
+    std::function<bool(const SimulationSetup&)> needed;
+    std::function<std::unique_ptr<Module>(const SimulationSetup&)> create;
 };
 
 }  // namespace mmsim

@@ -8,16 +8,25 @@
 namespace mmsim {
 
 std::vector<FieldSpec> coreFieldSpecs() {
+    const FieldExport always = FieldExport::Always;
     return {
-        {field::position, FieldType::Float32, 3, "m", "particle centre"},
-        {field::velocity, FieldType::Float32, 3, "m/s", "velocity"},
-        {field::acceleration, FieldType::Float32, 3, "m/s^2", "total acceleration of the last force evaluation"},
-        {field::density, FieldType::Float32, 1, "kg/m^3", "SPH summation density (fluid and boundary neighbours)"},
-        {field::pressure, FieldType::Float32, 1, "Pa", "Tait equation-of-state pressure"},
-        {field::mass, FieldType::Float32, 1, "kg", "particle mass"},
-        {field::id, FieldType::UInt32, 1, "1", "stable particle identifier, unique within the run"},
-        {field::material, FieldType::UInt32, 1, "1", "index into the material names of the file"},
+        {field::position, FieldType::Float32, 3, "m", "particle centre", always},
+        {field::velocity, FieldType::Float32, 3, "m/s", "velocity", always},
+        {field::acceleration, FieldType::Float32, 3, "m/s^2", "total acceleration of the last force evaluation",
+         FieldExport::OnRequest},
+        {field::density, FieldType::Float32, 1, "kg/m^3",
+         "density integrated from the continuity equation (with delta-SPH diffusion in liquids)", always},
+        {field::pressure, FieldType::Float32, 1, "Pa",
+         "pressure of the material's equation of state (Tait; in solids the volumetric stress -tr(sigma)/3)", always},
+        {field::mass, FieldType::Float32, 1, "kg", "particle mass", always},
+        {field::id, FieldType::UInt32, 1, "1", "stable particle identifier, unique within the run", always},
+        {field::material, FieldType::UInt32, 1, "1", "index into the material names of the file", always},
     };
+}
+
+std::vector<FieldSpec> coreBoundaryFieldSpecs() {
+    return {{field::position, FieldType::Float32, 3, "m", "boundary particle centre", FieldExport::Always},
+            {boundary_field::volume, FieldType::Float32, 1, "m^3", "boundary particle volume", FieldExport::Always}};
 }
 
 void ParticleStore::addField(const FieldSpec& spec) {
@@ -60,6 +69,7 @@ void ParticleStore::resize(int count) {
 void ParticleStore::permute(const uint32_t* permutation) {
     const int n = size_;
     for (auto& kv : fields_) {
+        if (kv.second.spec.scratch) continue;
         const int c = kv.second.spec.components;
         const std::size_t words = std::size_t(capacity_) * std::size_t(c);
         if (scratch_.size() < words) scratch_.resize(words);

@@ -16,12 +16,23 @@ namespace mmsim {
 
 enum class FieldType { Float32, UInt32 };
 
+/// Whether a field goes into the particle frames (HDF5): always, when output.particle_fields
+/// names it, or never.
+enum class FieldExport { Never, OnRequest, Always };
+
 struct FieldSpec {
     std::string name;
     FieldType type;
     int components;           // 4-byte words per particle
     std::string units;        // SI, as written into caches ("m", "m/s", "kg/m^3", "1")
-    std::string description;  // one line, written into caches
+    std::string description;  // one line, written into caches: what the field is now
+    FieldExport exported = FieldExport::Never;
+    /// Rebuilt within every step from the state: not reordered by the sort, not checkpointed.
+    bool scratch = false;
+    /// The source key (particle fields) or boundary key (boundary fields) that gives each
+    /// particle its initial value; empty: initialValue.
+    std::string initialKey;
+    float initialValue = 0.0f;
 };
 
 /// Names of the fields every scene has.
@@ -34,10 +45,23 @@ inline const char* const pressure = "pressure";
 inline const char* const mass = "mass";
 inline const char* const id = "id";
 inline const char* const material = "material";
+// Fields that couple modules: written by one, read by another (by name, where the scene has it).
+inline const char* const solidVelocityGradient = "solid_velocity_gradient";  // Mat3, solid_stress -> wcsph
 }  // namespace field
+
+/// Names of the boundary particles' fields the walls' kernels read (kernels/walls.h BoundaryView).
+namespace boundary_field {
+inline const char* const volume = "volume";
+inline const char* const viscosity = "viscosity";
+inline const char* const friction = "friction";
+inline const char* const pressure = "pressure";
+inline const char* const densityRatio = "density_ratio";
+}  // namespace boundary_field
 
 /// The core fields; modules add theirs.
 std::vector<FieldSpec> coreFieldSpecs();
+/// The core fields of boundary particles: position and volume.
+std::vector<FieldSpec> coreBoundaryFieldSpecs();
 
 class ParticleStore {
 public:
@@ -54,6 +78,13 @@ public:
     std::vector<std::string> fieldNames() const {
         std::vector<std::string> names;
         for (const auto& f : fields_) names.push_back(f.first);
+        return names;
+    }
+    /// The fields that make the state (not scratch), in name order: what a checkpoint holds.
+    std::vector<std::string> stateFieldNames() const {
+        std::vector<std::string> names;
+        for (const auto& f : fields_)
+            if (!f.second.spec.scratch) names.push_back(f.first);
         return names;
     }
     const FieldSpec& spec(const std::string& name) const;
@@ -73,7 +104,7 @@ public:
         return reinterpret_cast<const T*>(fields_.at(name).data.data());
     }
 
-    /// field[i] = field[permutation[i]] for every field, i < size().
+    /// field[i] = field[permutation[i]] for every state field, i < size().
     void permute(const uint32_t* permutation);
 
     /// Whole-field transfers of the first size() particles, as raw words.

@@ -8,9 +8,6 @@
 #include "kernels/integrate.h"
 #include "solver/errors.h"
 #include "solver/launch.h"
-#include "solver/fixed_module.h"
-#include "solver/stress_module.h"
-#include "solver/wcsph_module.h"
 
 namespace mmsim {
 
@@ -22,14 +19,6 @@ std::string formatNumber(double v) {
 }
 }  // namespace
 
-namespace field_boundary {
-inline const char* const volume = "volume";
-inline const char* const viscosity = "viscosity";
-inline const char* const friction = "friction";
-inline const char* const pressure = "pressure";
-inline const char* const densityRatio = "density_ratio";
-}  // namespace field_boundary
-
 Simulation::Simulation(const SimulationSetup& s)
     : backend_(s.backend), kernel_(makeKernelParams(s.supportRadius)), gravity_(s.gravity), limits_(s.timeStep),
       particles_(s.backend), boundary_(s.backend),
@@ -38,16 +27,25 @@ Simulation::Simulation(const SimulationSetup& s)
       speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
     std::vector<float> restDensity;
-    for (const FluidMaterial& m : s.materials) {
+    for (const WcsphMaterial& m : s.materials) {
         maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
         restDensity.push_back(m.restDensity);
     }
     restDensity_.upload(restDensity);
     modules_ = makeModules(s);
+    for (const ForceRole role : {ForceRole::Writes, ForceRole::Adds, ForceRole::Constrains})
+        for (const ActiveModule& m : modules_)
+            if (m.spec->forces == role) forceOrder_.push_back(m.module.get());
+    if (std::count_if(modules_.begin(), modules_.end(),
+                      [](const ActiveModule& m) { return m.spec->forces == ForceRole::Writes; }) != 1)
+        throw Error(ErrorKind::SolverFailure, "exactly one module must write the acceleration (ForceRole::Writes)");
 
     for (const FieldSpec& f : coreFieldSpecs()) particles_.addField(f);
-    for (const auto& m : modules_)
-        for (const FieldSpec& f : m->fields()) particles_.addField(f);
+    for (const FieldSpec& f : coreBoundaryFieldSpecs()) boundary_.addField(f);
+    for (const ActiveModule& m : modules_) {
+        for (const FieldSpec& f : m.spec->particleFields) particles_.addField(f);
+        for (const FieldSpec& f : m.spec->boundaryFields) boundary_.addField(f);
+    }
 
     const int n = int(s.position.size());
     particles_.resize(n);
@@ -66,46 +64,70 @@ Simulation::Simulation(const SimulationSetup& s)
     particles_.uploadWords(field::mass, words(s.mass));
     particles_.uploadWords(field::id, ids);
     particles_.uploadWords(field::material, s.material);
-    if (particles_.has(field::fixed)) particles_.uploadWords(field::fixed, s.fixed);
-    if (particles_.has(field::stress))
-        particles_.uploadWords(field::stress, s.stress.empty() ? std::vector<uint32_t>(std::size_t(n) * 6, 0u)
-                                                                : words(s.stress));
 
-    boundary_.addField({field::position, FieldType::Float32, 3, "m", "boundary particle centre"});
-    boundary_.addField({field_boundary::volume, FieldType::Float32, 1, "m^3", "boundary particle volume"});
-    boundary_.addField({field_boundary::viscosity, FieldType::Float32, 1, "1", "artificial viscosity against the wall"});
-    boundary_.addField({field_boundary::friction, FieldType::Float32, 1, "1", "Coulomb friction coefficient"});
-    boundary_.addField({field_boundary::pressure, FieldType::Float32, 1, "Pa", "pressure extrapolated from the fluid"});
-    boundary_.addField({field_boundary::densityRatio, FieldType::Float32, 1, "1", "density over rest density"});
-    const int nb = int(s.boundaryPosition.size());
-    boundary_.resize(nb);
-    boundary_.uploadFloats(field_boundary::pressure, std::vector<float>(std::size_t(nb), 0.0f));
-    boundary_.uploadFloats(field_boundary::densityRatio, std::vector<float>(std::size_t(nb), 1.0f));
+    boundary_.resize(int(s.boundaryPosition.size()));
     boundary_.uploadWords(field::position, words(s.boundaryPosition));
-    boundary_.uploadWords(field_boundary::volume, words(s.boundaryVolume));
-    boundary_.uploadWords(field_boundary::viscosity, words(s.boundaryViscosity));
-    boundary_.uploadWords(field_boundary::friction, words(s.boundaryFriction));
+    boundary_.uploadWords(boundary_field::volume, words(s.boundaryVolume));
+    initializeModuleFields(s);
 }
 
-std::vector<std::unique_ptr<Module>> Simulation::makeModules(const SimulationSetup& s) {
-    std::vector<std::unique_ptr<Module>> modules;
-    modules.push_back(std::make_unique<WcsphModule>(s.backend, s.materials));
-    if (StressModule::needed(s.solids))
-        modules.push_back(std::make_unique<StressModule>(s.backend, s.solids, s.particleSpacing, s.timeStep.cfl));
-    if (std::count(s.fixed.begin(), s.fixed.end(), 1u) > 0) modules.push_back(std::make_unique<FixedModule>());
+namespace {
+/// Each particle's initial value of a module field: its scene object's key, or the declared
+/// constant; as raw words of the field's type.
+std::vector<uint32_t> initialWords(const FieldSpec& f, const std::vector<uint32_t>& objectOf,
+                                   const std::vector<ParameterValues>& objects) {
+    auto word = [&](double v) {
+        uint32_t w;
+        if (f.type == FieldType::UInt32) return uint32_t(v);
+        const float x = float(v);
+        std::memcpy(&w, &x, 4);
+        return w;
+    };
+    std::vector<uint32_t> out;
+    out.reserve(objectOf.size() * std::size_t(f.components));
+    for (uint32_t o : objectOf) {
+        const uint32_t w = word(f.initialKey.empty() ? double(f.initialValue) : objects[o].number(f.initialKey));
+        out.insert(out.end(), std::size_t(f.components), w);
+    }
+    return out;
+}
+}  // namespace
+
+void Simulation::initializeModuleFields(const SimulationSetup& s) {
+    for (const ActiveModule& m : modules_) {
+        for (const FieldSpec& f : m.spec->particleFields)
+            if (!f.scratch) particles_.uploadWords(f.name, initialWords(f, s.sourceOf, s.sourceValues));
+        for (const FieldSpec& f : m.spec->boundaryFields)
+            if (!f.scratch) boundary_.uploadWords(f.name, initialWords(f, s.boundaryOf, s.boundaryValues));
+    }
+}
+
+std::vector<Simulation::ActiveModule> Simulation::makeModules(const SimulationSetup& s) {
+    std::vector<ActiveModule> modules;
+    for (const ModuleSpec* spec : s.modules)
+        if (!spec->needed || spec->needed(s)) modules.push_back({spec, spec->create(s)});
     return modules;
 }
 
+std::size_t Simulation::bytesPerParticle(const ActiveModule& m) {
+    std::size_t bytes = m.module->scratchBytesPerParticle();
+    for (const FieldSpec& f : m.spec->particleFields) bytes += 4 * std::size_t(f.components);
+    return bytes;
+}
+
 std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
-    std::size_t wordsPerParticle = 0;
-    for (const FieldSpec& f : coreFieldSpecs()) wordsPerParticle += std::size_t(f.components);
+    std::size_t bytesPerParticleTotal = 0, wordsPerBoundary = 0;
+    for (const FieldSpec& f : coreFieldSpecs()) bytesPerParticleTotal += 4 * std::size_t(f.components);
+    for (const FieldSpec& f : coreBoundaryFieldSpecs()) wordsPerBoundary += std::size_t(f.components);
     SimulationSetup cpu = s;
     cpu.backend = Backend::Cpu;  // module constructors may allocate; keep that off the GPU
-    for (const auto& m : makeModules(cpu))
-        for (const FieldSpec& f : m->fields()) wordsPerParticle += std::size_t(f.components);
+    for (const ActiveModule& m : makeModules(cpu)) {
+        bytesPerParticleTotal += bytesPerParticle(m);
+        for (const FieldSpec& f : m.spec->boundaryFields) wordsPerBoundary += std::size_t(f.components);
+    }
     // + 3 words of permute scratch, 2 of sort keys, 2 of time-step norms.
-    const std::size_t particleBytes = s.position.size() * (wordsPerParticle + 7) * 4;
-    const std::size_t boundaryBytes = s.boundaryPosition.size() * (8 + 3 + 2) * 4;
+    const std::size_t particleBytes = s.position.size() * (bytesPerParticleTotal + 7 * 4);
+    const std::size_t boundaryBytes = s.boundaryPosition.size() * (wordsPerBoundary + 3 + 2) * 4;
     const double cell = s.supportRadius;
     const double cells = std::ceil((s.domainUpper.x - s.domainLower.x) / cell) *
                          std::ceil((s.domainUpper.y - s.domainLower.y) / cell) *
@@ -118,27 +140,27 @@ StepContext Simulation::context(float dt) {
     b.count = boundary_.size();
     if (b.count > 0) {
         b.position = boundary_.get<Vec3>(field::position);
-        b.volume = boundary_.get<float>(field_boundary::volume);
-        b.viscosity = boundary_.get<float>(field_boundary::viscosity);
-        b.friction = boundary_.get<float>(field_boundary::friction);
-        b.pressure = boundary_.get<float>(field_boundary::pressure);
-        b.densityRatio = boundary_.get<float>(field_boundary::densityRatio);
+        b.volume = boundary_.get<float>(boundary_field::volume);
+        b.viscosity = boundary_.get<float>(boundary_field::viscosity);
+        b.friction = boundary_.get<float>(boundary_field::friction);
+        b.pressure = boundary_.get<float>(boundary_field::pressure);
+        b.densityRatio = boundary_.get<float>(boundary_field::densityRatio);
     }
     b.grid = boundaryGrid_.view();
-    return StepContext{backend_, particles_, grid_.view(), b, kernel_, gravity_, time_ + dt, dt};
+    return StepContext{backend_, particles_, boundary_, grid_.view(), b, kernel_, gravity_, time_ + dt, dt};
 }
 
-void Simulation::computeForces(StepContext& ctx) {
-    for (auto& m : modules_) m->computeKinematics(ctx);
-    for (auto& m : modules_) m->computeState(ctx);
-    for (auto& m : modules_) m->addForces(ctx);
+void Simulation::computeRatesAndForces(StepContext& ctx) {
+    for (auto& m : modules_) m.module->computeKinematics(ctx);
+    for (auto& m : modules_) m.module->computeState(ctx);
+    for (Module* m : forceOrder_) m->addForces(ctx);
 }
 
 void Simulation::initialize() {
     if (boundary_.size() > 0) boundaryGrid_.sortAndBuild(boundary_);
     grid_.sortAndBuild(particles_);
     StepContext ctx = context(0.0f);
-    computeForces(ctx);
+    computeRatesAndForces(ctx);
 }
 
 float Simulation::chooseTimeStep() {
@@ -190,7 +212,7 @@ float Simulation::chooseTimeStep() {
     dt = std::min(dt, limits_.cfl * h / (maxSignalSpeed_ + vmax));
     if (amax > 0.0f) dt = std::min(dt, limits_.forceFactor * std::sqrt(h / amax));
     const StepContext ctx = context(0.0f);
-    for (const auto& m : modules_) dt = std::min(dt, m->maxTimeStep(ctx));
+    for (const auto& m : modules_) dt = std::min(dt, m.module->maxTimeStep(ctx));
     if (dt < limits_.dtMin)
         fail("the time step collapsed to " + formatNumber(dt) + " s (floor simulation.dt_min = " +
              formatNumber(limits_.dtMin) + " s); largest speed " + formatNumber(vmax) + " m/s, largest acceleration " +
@@ -228,11 +250,11 @@ void Simulation::step(float dt) {
     });
     grid_.sortAndBuild(particles_);
     StepContext ctx = context(dt);
-    computeForces(ctx);
+    computeRatesAndForces(ctx);
     Vec3* v2 = particles_.get<Vec3>(field::velocity);
     const Vec3* a2 = particles_.get<Vec3>(field::acceleration);
     parallelFor(backend_, "kick", n, MM_DEVICE_LAMBDA(int i) { halfKick(i, v2, a2, dt); });
-    for (auto& m : modules_) m->endStep(ctx);
+    for (auto& m : modules_) m.module->endStep(ctx);
 
     time_ += dt;
     stats_.dtMin = stats_.steps == 0 ? dt : std::min(stats_.dtMin, double(dt));
@@ -262,13 +284,13 @@ bool Simulation::advanceTo(double t, const volatile int* stop) {
 namespace {
 std::map<std::string, std::vector<uint32_t>> fieldsOf(const ParticleStore& store) {
     std::map<std::string, std::vector<uint32_t>> out;
-    for (const std::string& name : store.fieldNames()) out[name] = store.downloadWords(name);
+    for (const std::string& name : store.stateFieldNames()) out[name] = store.downloadWords(name);
     return out;
 }
 
 void restoreFields(ParticleStore& store, int count, const std::map<std::string, std::vector<uint32_t>>& fields,
                    const char* what) {
-    if (fields.size() != store.fieldNames().size())
+    if (fields.size() != store.stateFieldNames().size())
         throw Error(ErrorKind::SolverFailure, std::string("the saved state's ") + what + " fields are not this scene's");
     store.resize(count);
     for (const auto& [name, words] : fields) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "kernels/elastoplastic.h"
+#include "kernels/wcsph.h"
 #include "solver/module.h"
 #include "solver/neighbour_grid.h"
 
@@ -29,21 +30,26 @@ struct SimulationSetup {
     Vec3 gravity{0.0f, -9.81f, 0.0f};
     Vec3 domainLower{}, domainUpper{};
     TimeStepLimits timeStep;
-    std::vector<FluidMaterial> materials;
-    std::vector<SolidMaterial> solids;  // one per material; model 0 for fluids
-    float maxSignalSpeed = 0.0f;        // fastest wave (sound in fluids, P wave in solids), m/s
+    std::vector<WcsphMaterial> materials;  // every material's equation of state and viscosities
+    std::vector<SolidMaterial> solids;     // one per material; SolidModel::None for liquids
+    float maxSignalSpeed = 0.0f;           // fastest wave (sound in liquids, P wave in solids), m/s
+
+    // The modules the scene's keys turned on, in registration order (those whose `needed`
+    // says no are not run), and the values each scene object resolved to.
+    std::vector<const ModuleSpec*> modules;
+    std::vector<std::string> materialKinds;
+    std::vector<ParameterValues> materialValues, sourceValues, boundaryValues;
 
     // Simulated particles.
     std::vector<Vec3> position, velocity;
     std::vector<float> mass, density;
     std::vector<uint32_t> material;
-
-    std::vector<SymTensor> stress;  // initial deviatoric stress; empty = zero
-    std::vector<uint32_t> fixed;    // 1 for particles held still; empty = none
+    std::vector<uint32_t> sourceOf;  // index of the source each particle came from
 
     // Static boundary particles.
     std::vector<Vec3> boundaryPosition;
-    std::vector<float> boundaryVolume, boundaryViscosity, boundaryFriction;
+    std::vector<float> boundaryVolume;
+    std::vector<uint32_t> boundaryOf;  // index of the boundary each boundary particle belongs to
 };
 
 struct StepStats {
@@ -90,8 +96,14 @@ public:
     Backend backend() const { return backend_; }
     const KernelParams& kernel() const { return kernel_; }
 
-    /// The modules a setup turns on, in step order.
-    static std::vector<std::unique_ptr<Module>> makeModules(const SimulationSetup& setup);
+    struct ActiveModule {
+        const ModuleSpec* spec;
+        std::unique_ptr<Module> module;
+    };
+    /// The modules a setup runs, in registration order.
+    static std::vector<ActiveModule> makeModules(const SimulationSetup& setup);
+    /// Bytes per particle a module adds: its particle fields and its scratch arrays.
+    static std::size_t bytesPerParticle(const ActiveModule& m);
     /// Device memory a run of this setup takes: particle fields, boundary, grids, scratch.
     static std::size_t estimateBytes(const SimulationSetup& setup);
 
@@ -100,7 +112,10 @@ private:
     /// "velocity 3.2e4 at particle id 17 (material 0) at (x, y, z) m, ..." for the particle
     /// with the largest of `norms` (non-finite first): what a failure report names.
     std::string describeWorst(const char* quantity, const DeviceArray<float>& norms) const;
-    void computeForces(StepContext& ctx);
+    /// The modules' kinematics, state and force phases at the new positions.
+    void computeRatesAndForces(StepContext& ctx);
+    /// Fills every field a module declared with its initial value or its source's key.
+    void initializeModuleFields(const SimulationSetup& setup);
 
     Backend backend_;
     KernelParams kernel_;
@@ -109,7 +124,8 @@ private:
     float maxSignalSpeed_ = 0.0f;
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
-    std::vector<std::unique_ptr<Module>> modules_;
+    std::vector<ActiveModule> modules_;
+    std::vector<Module*> forceOrder_;  // by ForceRole: Writes, Adds, Constrains
     DeviceArray<float> restDensity_;                   // per material, kg/m^3
     DeviceArray<float> speed_, accel_, compression_;  // per-step reduction inputs
     double time_ = 0.0;

@@ -12,7 +12,7 @@ using namespace mmsim;
 namespace {
 SolidMaterial elastic(float E, float nu) {
     SolidMaterial m{};
-    m.model = 1;
+    m.model = SolidModel::Elastic;
     m.shearModulus = E / (2.0f * (1.0f + nu));
     m.bulkModulus = E / (3.0f * (1.0f - 2.0f * nu));
     m.jaumann = 1;
@@ -87,7 +87,7 @@ TEST_CASE("granular stress update stays on or inside the yield cone", "[unit][so
     // return mapping, sqrt J2 <= 3 alpha p + gamma_c (to float rounding).
     const double deg = 3.14159265358979 / 180.0;
     SolidMaterial m = elastic(5e6f, 0.3f);
-    m.model = 2;
+    m.model = SolidModel::DruckerPrager;
     m.returnMapping = 1;
     const DruckerPrager dp = druckerPragerConstants(35.0 * deg, 0.0, 0.0);
     m.alpha = dp.alpha;

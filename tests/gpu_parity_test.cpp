@@ -18,7 +18,7 @@
 #include <map>
 
 #include "solver/field_sampler.h"
-#include "solver/stress_module.h"
+#include "modules/solid_stress_module.h"
 #include "tests/validation_support.h"
 
 using namespace mmsim;

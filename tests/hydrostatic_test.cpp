@@ -14,7 +14,7 @@ TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "
     const Scene scene = test::loadConfig("hydrostatic_tank.json");
     const ShapeConfig& water = scene.sources.at(0).shape;
     const double H = water.max[1] - water.min[1];
-    const double rho0 = scene.materials.at(0).density, g = 9.81, dx = scene.simulation.particleSpacing;
+    const double rho0 = scene.materials.at(0).values.number("density"), g = 9.81, dx = scene.simulation.particleSpacing;
     Simulation sim(buildSetup(scene, Backend::Cpu));
     sim.initialize();
     sim.advanceTo(0.3);

@@ -35,7 +35,7 @@
 
 #include <Eigen/Dense>
 
-#include "solver/stress_module.h"
+#include "modules/solid_stress_module.h"
 #include "tests/validation_support.h"
 
 using namespace mmsim;

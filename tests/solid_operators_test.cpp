@@ -60,7 +60,7 @@ Operators operatorsOf(const std::vector<Vec3>& points) {
         out.position[std::size_t(i)] = x[i];
     }
     SolidMaterial solid{};
-    solid.model = 1;
+    solid.model = SolidModel::Elastic;
     solid.quadraticFit = 1;
     solid.waveSpeed = 1.0f;
     std::vector<SymTensor> stress(std::size_t(n), SymTensor{});

@@ -13,10 +13,6 @@ inline const char* const fixed = "fixed";
 
 class FixedModule : public Module {
 public:
-    std::string name() const override { return "fixed"; }
-    std::vector<FieldSpec> fields() const override {
-        return {{field::fixed, FieldType::UInt32, 1, "1", "1 for particles held still"}};
-    }
     void addForces(StepContext& ctx) override;
 };
 

@@ -1,0 +1,63 @@
+#pragma once
+// Heat conduction between particles (paper eq. 22 without the latent term, model.md section 4):
+// the SPH Laplacian of Brookshaw 1985 with the harmonic mean of the conductivities across each
+// pair (Cleary & Monaghan 1999), which gives the right flux across an interface of two materials:
+//   rho_i c_i dT_i/dt = sum_j V_j k_ij (T_i - T_j) x_ij . grad W_ij / (r_ij^2 + 0.01 h^2),
+//   k_ij = 4 k_i k_j / (k_i + k_j),  V_j = m_j / rho_j.
+// Each pair's exchange m_i c_i dT_i = -m_j c_j dT_j is antisymmetric, so heat is conserved.
+// Walls take part as neighbours at their held temperature with their own conductivity; a wall
+// of conductivity 0 is insulated.
+#include "kernels/neighbour_grid.h"
+#include "kernels/sph_kernel.h"
+#include "kernels/walls.h"
+
+namespace mmsim {
+
+struct HeatMaterial {
+    float conductivity;  // k, W/(m K)
+    float heatCapacity;  // c, J/(kg K)
+};
+
+/// Twice the harmonic mean, 4 k_i k_j / (k_i + k_j): the pair's conductance in Brookshaw's
+/// sum; 0 when either side does not conduct.
+MM_INLINE float pairConductance(float ki, float kj) { return ki + kj > 0.0f ? 4.0f * ki * kj / (ki + kj) : 0.0f; }
+
+struct HeatRateArgs {
+    const Vec3* position;
+    const float* mass;
+    const float* density;
+    const uint32_t* material;
+    const float* temperature;
+    const HeatMaterial* materials;
+    GridView grid;
+    BoundaryView boundary;
+    const float* wallTemperature;   // held temperature of each boundary particle, K
+    const float* wallConductivity;  // W/(m K); 0: insulated
+    KernelParams kernel;
+    float* temperatureRate;         // out: dT/dt, K/s
+};
+
+MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
+    const Vec3 xi = a.position[i];
+    const float Ti = a.temperature[i];
+    const HeatMaterial mi = a.materials[a.material[i]];
+    const float h = 0.5f * a.kernel.H;
+    const float H2 = a.kernel.H * a.kernel.H, eps2 = 0.01f * h * h;
+    float flux = 0.0f;  // sum of V_j k_ij (T_i - T_j) x_ij . grad W_ij / (r^2 + eps^2), W/m^3
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f) return;
+        const float kij = pairConductance(mi.conductivity, a.materials[a.material[j]].conductivity);
+        const float Vj = a.mass[j] / a.density[j];
+        flux += Vj * kij * (Ti - a.temperature[j]) * dot(xij, cubicGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
+    });
+    if (a.boundary.count > 0)
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
+            if (r2 == 0.0f) return;
+            const float kib = pairConductance(mi.conductivity, a.wallConductivity[b]);
+            flux += a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
+                    dot(xib, cubicGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
+        });
+    a.temperatureRate[i] = flux / (a.density[i] * mi.heatCapacity);
+}
+
+}  // namespace mmsim

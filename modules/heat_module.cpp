@@ -1,0 +1,90 @@
+#include "modules/heat_module.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "solver/launch.h"
+#include "solver/simulation.h"
+
+namespace mmsim {
+
+HeatModule::HeatModule(Backend backend, const std::vector<HeatMaterial>& materials, float maxDiffusivity)
+    : materials_(backend, 0), rate_(backend, 0), maxDiffusivity_(maxDiffusivity) {
+    materials_.upload(materials);
+}
+
+void HeatModule::endStep(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    const int n = p.size();
+    if (rate_.size() < std::size_t(n)) rate_.resize(std::size_t(p.capacity()));
+    ParticleStore& walls = ctx.boundaryParticles;
+    const bool anyWalls = walls.size() > 0;
+    HeatRateArgs a{p.get<Vec3>(field::position),
+                   p.get<float>(field::mass),
+                   p.get<float>(field::density),
+                   p.get<uint32_t>(field::material),
+                   p.get<float>(field::temperature),
+                   materials_.data(),
+                   ctx.grid,
+                   ctx.boundary,
+                   anyWalls ? walls.get<float>(boundary_field::temperature) : nullptr,
+                   anyWalls ? walls.get<float>(boundary_field::conductivity) : nullptr,
+                   ctx.kernel,
+                   rate_.data()};
+    parallelFor(ctx.backend, "heat_rate", n, MM_DEVICE_LAMBDA(int i) { computeTemperatureRate(i, a); });
+    float* temperature = p.get<float>(field::temperature);
+    const float* rate = rate_.data();
+    const float dt = ctx.dt;
+    parallelFor(ctx.backend, "heat_update", n, MM_DEVICE_LAMBDA(int i) { temperature[i] += dt * rate[i]; });
+}
+
+float HeatModule::maxTimeStep(const StepContext& ctx) const {
+    if (!(maxDiffusivity_ > 0.0f)) return std::numeric_limits<float>::infinity();
+    const float h = 0.5f * ctx.kernel.H;
+    return 0.1f * h * h / maxDiffusivity_;
+}
+
+ModuleSpec heatModuleSpec() {
+    ModuleSpec m;
+    m.name = "heat";
+    m.summary = "temperature conducted between particles and to walls held at a temperature (paper eq. 22)";
+    m.keysOn = KeysOn::WhenGiven;
+    m.materialKeys = {
+        requiredNumberKey("conductivity", "W/(m K)", Range::nonNegative(),
+                          "thermal conductivity k; pairs of two materials conduct with the harmonic mean"),
+        requiredNumberKey("heat_capacity", "J/(kg K)", Range::positive(), "specific heat capacity c"),
+    };
+    m.sourceKeys = {numberKey("temperature", "K", 293.15, Range::positive(), "initial temperature")};
+    m.boundaryKeys = {
+        numberKey("temperature", "K", 293.15, Range::positive(), "the temperature the boundary is held at"),
+        numberKey("conductivity", "W/(m K)", 0.0, Range::nonNegative(),
+                  "the boundary's thermal conductivity; 0 = insulated (no heat crosses it)"),
+    };
+    FieldSpec temperature{field::temperature, FieldType::Float32, 1, "K", "temperature", FieldExport::Always};
+    temperature.initialKey = "temperature";
+    m.particleFields = {temperature};
+    FieldSpec wallTemperature{boundary_field::temperature, FieldType::Float32, 1, "K", "held temperature"};
+    wallTemperature.initialKey = "temperature";
+    FieldSpec wallConductivity{boundary_field::conductivity, FieldType::Float32, 1, "W/(m K)",
+                               "thermal conductivity (0: insulated)"};
+    wallConductivity.initialKey = "conductivity";
+    m.boundaryFields = {wallTemperature, wallConductivity};
+    m.grids = {{"temperature", field::temperature, "K", true}};
+    m.create = [](const SimulationSetup& s) {
+        std::vector<HeatMaterial> materials;
+        float wallConductivity = 0.0f, maxDiffusivity = 0.0f;
+        for (const ParameterValues& b : s.boundaryValues) wallConductivity = std::max(wallConductivity, float(b.number("conductivity")));
+        for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
+            const ParameterValues& v = s.materialValues[k];
+            const HeatMaterial h{float(v.number("conductivity")), float(v.number("heat_capacity"))};
+            materials.push_back(h);
+            // A pair conducts with the harmonic mean of its conductivities, at most the larger one.
+            const float kmax = std::max(h.conductivity, wallConductivity);
+            maxDiffusivity = std::max(maxDiffusivity, kmax / (s.materials[k].restDensity * h.heatCapacity));
+        }
+        return std::make_unique<HeatModule>(s.backend, materials, maxDiffusivity);
+    };
+    return m;
+}
+
+}  // namespace mmsim

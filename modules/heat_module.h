@@ -1,0 +1,34 @@
+#pragma once
+// Heat (kernels/heat.h): a temperature per particle, conducted between particles and to walls
+// held at a temperature, integrated at the end of each step. On only in scenes that give a
+// heat key (a material's conductivity, a source's or boundary's temperature).
+#include <vector>
+
+#include "kernels/heat.h"
+#include "solver/module.h"
+
+namespace mmsim {
+
+namespace field {
+inline const char* const temperature = "temperature";
+}
+namespace boundary_field {
+inline const char* const temperature = "temperature";
+inline const char* const conductivity = "conductivity";
+}  // namespace boundary_field
+
+class HeatModule : public Module {
+public:
+    HeatModule(Backend backend, const std::vector<HeatMaterial>& materials, float maxDiffusivity);
+    void endStep(StepContext& ctx) override;
+    /// Explicit diffusion: dt <= 0.1 h^2 / (k / (rho c))_max.
+    float maxTimeStep(const StepContext& ctx) const override;
+    std::size_t scratchBytesPerParticle() const override { return sizeof(float); }
+
+private:
+    DeviceArray<HeatMaterial> materials_;
+    DeviceArray<float> rate_;  // dT/dt, kept apart so that every particle reads the old temperatures
+    float maxDiffusivity_;     // m^2/s
+};
+
+}  // namespace mmsim

@@ -1,0 +1,152 @@
+#include "modules/solid_stress_module.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "solver/errors.h"
+#include "solver/launch.h"
+#include "solver/simulation.h"
+
+namespace mmsim {
+
+SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing, float cfl)
+    : solids_(backend, 0),
+      anyQuadraticFit_(std::any_of(solids.begin(), solids.end(),
+                                   [](const SolidMaterial& m) { return m.model != SolidModel::None && m.quadraticFit; })),
+      rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0),
+      spacing_(particleSpacing), cfl_(cfl) {
+    solids_.upload(solids);
+}
+
+std::size_t SolidStressModule::scratchBytesPerParticle() const {
+    return sizeof(SymTensor) + (anyQuadraticFit_ ? sizeof(SolidOperatorRows) + sizeof(float) : 0);
+}
+
+void SolidStressModule::computeKinematics(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    const int n = p.size();
+    if (artificial_.size() < std::size_t(n)) {
+        const std::size_t capacity = std::size_t(p.capacity());
+        artificial_.resize(capacity);
+        if (anyQuadraticFit_) {
+            rows_.resize(capacity);
+            waveRate_.resize(capacity);
+        }
+    }
+    SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
+                        p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
+                        p.get<SymTensor>(field::stress), p.get<float>(field::pressure), ctx.grid, ctx.boundary,
+                        kWallContactSpacings * spacing_, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr,
+                        p.get<Mat3>(field::solidVelocityGradient), anyQuadraticFit_ ? waveRate_.data() : nullptr};
+    parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
+}
+
+void SolidStressModule::computeState(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    const int n = p.size();
+    StressUpdateArgs u{p.get<uint32_t>(field::material), solids_.data(), p.get<float>(field::pressure),
+                       p.get<Mat3>(field::solidVelocityGradient), p.get<SymTensor>(field::stress), ctx.dt};
+    parallelFor(ctx.backend, "solid_stress_update", n, MM_DEVICE_LAMBDA(int i) { updateDeviatoricStress(i, u); });
+
+    const SolidMaterial* solids = solids_.data();
+    const uint32_t* material = u.material;
+    const SymTensor* stress = u.stress;
+    const float* pressure = u.pressure;
+    const float* density = p.get<float>(field::density);
+    SymTensor* artificial = artificial_.data();
+    parallelFor(ctx.backend, "solid_artificial_stress", n, MM_DEVICE_LAMBDA(int i) {
+        const SolidMaterial m = solids[material[i]];
+        artificial[i] = m.model == SolidModel::None ? SymTensor{0, 0, 0, 0, 0, 0}
+                                     : artificialStressOf(m.artificialStress, stress[i], pressure[i], density[i]);
+    });
+}
+
+void SolidStressModule::addForces(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    const int n = p.size();
+    SolidOperatorRows* rows = rows_.data();
+    const SymTensor* stress = p.get<SymTensor>(field::stress);
+    const float* pressure = p.get<float>(field::pressure);
+    const uint32_t* material = p.get<uint32_t>(field::material);
+    const SolidMaterial* solids = solids_.data();
+    if (anyQuadraticFit_)
+        parallelFor(ctx.backend, "solid_stress_rows", n, MM_DEVICE_LAMBDA(int i) {
+            multiplyStressIntoRows(i, rows, stress, pressure, material, solids);
+        });
+    SolidForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
+                     material, solids, rows, stress, artificial_.data(), ctx.grid, ctx.boundary, ctx.kernel,
+                     1.0f / cubicW(ctx.kernel, spacing_), p.get<Vec3>(field::velocity), ctx.dt,
+                     p.get<Vec3>(field::acceleration)};
+    parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
+}
+
+float SolidStressModule::maxTimeStep(const StepContext& ctx) const {
+    if (!anyQuadraticFit_ || waveRate_.size() < std::size_t(ctx.particles.size())) return std::numeric_limits<float>::infinity();
+    const float rate = reduceMax(ctx.backend, waveRate_.data(), ctx.particles.size());
+    if (!(rate > 0.0f)) return std::numeric_limits<float>::infinity();
+    return cfl_ * kSolidWaveStepFactor / rate;
+}
+
+namespace {
+const std::vector<std::string> kSolidKinds = {"elastic", "plastic", "granular"};
+}  // namespace
+
+ModuleSpec solidStressModuleSpec() {
+    ModuleSpec m;
+    m.name = "solid_stress";
+    m.summary = "deviatoric stress of elastic, plastic (Drucker-Prager) and granular solids, with the Jaumann rate";
+    m.keysOn = KeysOn::ForKinds;
+    m.kinds = kSolidKinds;
+    m.forces = ForceRole::Adds;
+    const std::vector<std::string> plasticAndGranular = {"plastic", "granular"};
+    ParameterSpec returnMapping =
+        booleanKey("return_mapping", true, "stress scaling back onto the yield cone after each update (Bui et al. 2008)");
+    returnMapping.computedDefault = [](const ParameterValues& v) { return v.number("cohesion") == 0.0 ? 1.0 : 0.0; };
+    returnMapping.computedDefaultText = "true when cohesion = 0 (the paper: dry sand is return-mapped, wet sand not)";
+    m.materialKeys = {
+        numberKey("artificial_viscosity", "", 0.1, Range::closed(0.0, 10.0), "Monaghan's alpha"),
+        requiredNumberKey("youngs_modulus", "Pa", Range::positive(),
+                          "E; K = E / (3 (1 - 2 nu)), G = E / (2 (1 + nu)) (paper eq. 7)"),
+        requiredNumberKey("poisson_ratio", "", Range::open(-1.0, 0.5), "nu"),
+        numberKey("artificial_stress", "", 0.3, Range::closed(0.0, 1.0),
+                  "epsilon of Monaghan's artificial stress against the tensile instability (Gray et al. 2001)"),
+        forKinds(choiceKey("stress_operators", "sph", {"sph", "quadratic_fit"},
+                           "`sph`: the paper's SPH sums. `quadratic_fit`: quadratic moving-least-squares gradient and "
+                           "its adjoint force, exact for spin and bending at edges and corners; walls take part in "
+                           "the fit as a free-slip mirror while in contact (README, Solids)"),
+                 {"elastic", "plastic"}),
+        // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
+        forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),
+        forKinds(requiredNumberKey("cohesion", "Pa", Range::positive(),
+                                   "k_c of Drucker-Prager; with phi = 0 the yield stress sqrt(J2) = 2 k_c / sqrt 3"),
+                 {"plastic"}),
+        forKinds(numberKey("friction_angle", "degrees", 0.0, Range{0.0, 90.0, false, true}, "phi"), {"plastic"}),
+        forKinds(requiredNumberKey("friction_angle", "degrees", Range{0.0, 90.0, true, true}, "phi"), {"granular"}),
+        forKinds(numberKey("cohesion", "Pa", 0.0, Range::nonNegative(), "k_c of Drucker-Prager (wet sand)"), {"granular"}),
+        forKinds(returnMapping, {"granular"}),
+        forKinds(booleanKey("tension_cracking", true, "no tension beyond the yield cone's apex: p >= -gamma_c / (3 alpha)"),
+                 {"granular"}),
+        forKinds(numberKey("dilatancy_angle", "degrees", 0.0, Range{0.0, 90.0, false, true},
+                           "psi, at most friction_angle (0 in the paper)"),
+                 plasticAndGranular),
+    };
+    m.checkMaterial = [](const std::string& kind, const ParameterValues& v, const std::string& path) {
+        if (kind == "elastic" || v.number("dilatancy_angle") <= v.number("friction_angle")) return;
+        throw Error(ErrorKind::InvalidScene, path + ".dilatancy_angle: = " + std::to_string(v.number("dilatancy_angle")) +
+                                                 " must not exceed friction_angle (" +
+                                                 std::to_string(v.number("friction_angle")) + ")");
+    };
+    FieldSpec stress{field::stress, FieldType::Float32, 6, "Pa",
+                     "deviatoric stress s of solids, components xx, yy, zz, xy, yz, xz (zero in liquids)",
+                     FieldExport::OnRequest};
+    FieldSpec gradient{field::solidVelocityGradient, FieldType::Float32, 9, "1/s",
+                       "velocity gradient (grad u)_ij of solid particles (zero in liquids)"};
+    gradient.scratch = true;
+    m.particleFields = {stress, gradient};
+    m.create = [](const SimulationSetup& s) {
+        return std::make_unique<SolidStressModule>(s.backend, s.solids, s.particleSpacing, s.timeStep.cfl);
+    };
+    return m;
+}
+
+}  // namespace mmsim

@@ -1,0 +1,95 @@
+#include "modules/wcsph_module.h"
+
+#include <algorithm>
+
+#include "solver/launch.h"
+#include "solver/simulation.h"
+
+namespace mmsim {
+
+WcsphModule::WcsphModule(Backend backend, const std::vector<WcsphMaterial>& materials)
+    : materials_(backend, 0), newRate_(backend, 0) {
+    materials_.upload(materials);
+    for (const WcsphMaterial& m : materials) maxKinematicViscosity_ = std::max(maxKinematicViscosity_, m.kinematicViscosity);
+}
+
+void WcsphModule::computeState(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    const int n = p.size();
+    if (newRate_.size() < std::size_t(n)) newRate_.resize(std::size_t(p.capacity()));
+    DensityRateArgs rate{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
+                         p.get<float>(field::density), p.get<uint32_t>(field::material), materials_.data(),
+                         ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
+                         p.has(field::solidVelocityGradient) ? p.get<Mat3>(field::solidVelocityGradient) : nullptr,
+                         newRate_.data()};
+    parallelFor(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
+
+    float* density = p.get<float>(field::density);
+    const float* newRate = newRate_.data();
+    float* pressure = p.get<float>(field::pressure);
+    const uint32_t* material = rate.material;
+    const WcsphMaterial* materials = materials_.data();
+    const float dt = ctx.dt;
+    parallelFor(ctx.backend, "wcsph_density_update", n, MM_DEVICE_LAMBDA(int i) {
+        updateDensityPressure(i, density, newRate, pressure, material, materials, dt);
+    });
+
+    WallPressureArgs wall{ctx.boundary, rate.position, density, pressure, material,
+                          materials, ctx.grid, ctx.kernel, ctx.gravity};
+    parallelFor(ctx.backend, "wcsph_wall_pressure", ctx.boundary.count,
+                MM_DEVICE_LAMBDA(int b) { extrapolateWallPressure(b, wall); });
+}
+
+void WcsphModule::addForces(StepContext& ctx) {
+    ParticleStore& p = ctx.particles;
+    ForceArgs args{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
+                   p.get<float>(field::density), p.get<float>(field::pressure), p.get<uint32_t>(field::material),
+                   materials_.data(), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.dt,
+                   p.get<Vec3>(field::acceleration)};
+    parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration(i, args); });
+}
+
+float WcsphModule::maxTimeStep(const StepContext& ctx) const {
+    if (maxKinematicViscosity_ <= 0.0f) return Module::maxTimeStep(ctx);
+    const float h = 0.5f * ctx.kernel.H;
+    return 0.125f * h * h / maxKinematicViscosity_;
+}
+
+ModuleSpec wcsphModuleSpec() {
+    ModuleSpec m;
+    m.name = "wcsph";
+    m.summary = "weakly compressible SPH: continuity density, Tait pressure, viscosity, gravity, particle walls";
+    m.keysOn = KeysOn::Always;
+    m.kinds = {"fluid"};
+    m.forces = ForceRole::Writes;
+    m.materialKeys = {
+        requiredNumberKey("density", "kg/m^3", Range::positive(), "rest density rho0"),
+        numberKey("speed_of_sound", "m/s", 0.0, Range::nonNegative(),
+                  "c0 of the Tait equation; 0 = automatic: for liquids 10 x the free-fall speed over the scene's "
+                  "height, or 10 x the fastest initial velocity if larger; for solids sqrt(K / rho0), so that the "
+                  "Tait bulk modulus rho0 c0^2 is the material's K, and at least the liquids' value"),
+        forKinds(numberKey("artificial_viscosity", "", 0.05, Range::closed(0.0, 10.0), "Monaghan's alpha"), {"fluid"}),
+        numberKey("viscosity", "m^2/s", 0.0, Range::nonNegative(),
+                  "kinematic viscosity nu (Morris et al. 1997); adds the limit dt <= 0.125 h^2 / nu"),
+    };
+    m.sourceKeys = {choiceKey("initial_pressure", "zero", {"zero", "hydrostatic"},
+                              "`hydrostatic`: the source starts at the pressure rho0 |g| depth of its own depth, "
+                              "with the density the equation of state gives for it (no acoustic transient)")};
+    m.boundaryKeys = {
+        numberKey("viscosity", "", 0.0, Range::closed(0.0, 10.0), "Monaghan alpha against this boundary; 0 = free slip"),
+        numberKey("friction", "", 0.0, Range::closed(0.0, 10.0), "Coulomb friction coefficient mu against this boundary"),
+    };
+    FieldSpec viscosity{boundary_field::viscosity, FieldType::Float32, 1, "1", "artificial viscosity against the wall"};
+    viscosity.initialKey = "viscosity";
+    FieldSpec friction{boundary_field::friction, FieldType::Float32, 1, "1", "Coulomb friction coefficient"};
+    friction.initialKey = "friction";
+    FieldSpec densityRatio{boundary_field::densityRatio, FieldType::Float32, 1, "1", "density over rest density"};
+    densityRatio.initialValue = 1.0f;
+    m.boundaryFields = {viscosity, friction,
+                        {boundary_field::pressure, FieldType::Float32, 1, "Pa", "pressure extrapolated from the fluid"},
+                        densityRatio};
+    m.create = [](const SimulationSetup& s) { return std::make_unique<WcsphModule>(s.backend, s.materials); };
+    return m;
+}
+
+}  // namespace mmsim
