@@ -14,6 +14,7 @@
 #include "io/scene_setup.h"
 #include "io/vdb_cache.h"
 #include "io/xdmf.h"
+#include "modules/registry.h"
 #include "solver/errors.h"
 #include "solver/field_sampler.h"
 
@@ -36,6 +37,9 @@ VdbOptions vdbOptions(const Scene& scene) {
         if (g == "vel") o.velocity = true;
         if (g == "concentration")
             for (const MaterialConfig& m : scene.materials) o.concentration.push_back(m.name);
+        for (const std::string& name : scene.modules)
+            for (const GridSpec& spec : moduleSpec(name).grids)
+                if (spec.name == g) o.averaged.push_back({spec.name, spec.field, spec.units});
     }
     return o;
 }

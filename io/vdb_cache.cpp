@@ -89,8 +89,10 @@ std::shared_ptr<VdbFrame> buildVdbFrame(const ParticleFrame& frame, FieldSampler
     for (const std::string& name : options.concentration)
         for (std::size_t m = 0; m < frame.materialNames.size(); ++m)
             if (frame.materialNames[m] == name) materials.push_back(int(m));
+    std::vector<std::vector<uint32_t>> averaged;
+    for (const VdbOptions::Averaged& a : options.averaged) averaged.push_back(fieldOf(frame, a.field).words);
     sampler.setParticles(position.words, fieldOf(frame, field::mass).words, fieldOf(frame, field::material).words,
-                         options.velocity ? fieldOf(frame, field::velocity).words : std::vector<uint32_t>{});
+                         options.velocity ? fieldOf(frame, field::velocity).words : std::vector<uint32_t>{}, averaged);
     const SampledFields s = sampler.sample(points, materials, options.velocity);
 
     auto out = std::make_shared<VdbFrame>();
@@ -111,6 +113,18 @@ std::shared_ptr<VdbFrame> buildVdbFrame(const ParticleFrame& frame, FieldSampler
     for (std::size_t m = 0; m < materials.size(); ++m)
         scalarGrid("concentration_" + frame.materialNames[std::size_t(materials[m])], "1",
                    [&](std::size_t k) { return s.materialDensity[m][k] / s.density[k]; });
+    for (std::size_t f = 0; f < options.averaged.size(); ++f) {
+        // Not sparse by value: a temperature of 0 is no absence; the grid is active wherever
+        // particles reach.
+        openvdb::FloatGrid::Ptr g = openvdb::FloatGrid::create(0.0f);
+        describe(*g, options.averaged[f].grid, options.averaged[f].units, frame, transform);
+        g->setGridClass(openvdb::GRID_FOG_VOLUME);
+        g->setSaveFloatAsHalf(options.halfFloat);
+        auto acc = g->getAccessor();
+        for (std::size_t k = 0; k < voxels.size(); ++k)
+            if (s.density[k] > 0.0f) acc.setValue(voxels[k], s.averages[f][k]);
+        out->grids.push_back(g);
+    }
     if (options.velocity) {
         openvdb::Vec3SGrid::Ptr g = openvdb::Vec3SGrid::create(openvdb::Vec3s(0.0f));
         describe(*g, "vel", "m/s", frame, transform);

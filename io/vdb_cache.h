@@ -1,6 +1,6 @@
 #pragma once
 // OpenVDB render caches: OUT/<name>.NNNN.vdb with float fog-volume grids of the SPH fields
-// (density, concentration_<material>, vel) on a sparse grid around the particles. Built in two
+// (density, concentration_<material>, vel, and the modules' grids such as temperature) on a sparse grid around the particles. Built in two
 // halves so that the file work can leave the step loop: buildVdbFrame samples the fields on the
 // run's backend (FieldSampler) and fills the grids; writeVdbFrame compresses and writes them
 // (the writer thread). OpenVDB stays inside vdb_cache.cpp: this header is safe for nvcc.
@@ -18,6 +18,10 @@ struct VdbOptions {
     bool density = true;
     std::vector<std::string> concentration; // material names: one grid each
     bool velocity = false;                  // "vel", Vec3
+    struct Averaged {
+        std::string grid, field, units;      // a module's grid: the mass-weighted average of a field
+    };
+    std::vector<Averaged> averaged;
     bool halfFloat = false;                 // stored as 16-bit floats
     bool zUp = false;                       // rotate the scene's +y onto +z (Blender)
 };

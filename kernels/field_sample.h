@@ -37,4 +37,26 @@ MM_INLINE void sampleFields(int k, const FieldSampleArgs& a) {
     if (a.velocity) a.meanVelocity[k] = rho > 0.0f ? momentum * (1.0f / rho) : Vec3{0.0f, 0.0f, 0.0f};
 }
 
+struct FieldAverageArgs {
+    const Vec3* point;
+    const Vec3* position;  // particles, in grid order
+    const float* mass;
+    const float* value;    // the scalar field averaged
+    GridView grid;
+    KernelParams kernel;
+    float* average;        // out: sum m_j A_j W / sum m_j W; 0 where no particle reaches
+};
+
+/// The mass-weighted average of a scalar particle field at x (the temperature grid): what the
+/// particles around x carry, without the deficit a plain interpolant has at a free surface.
+MM_INLINE void sampleAverage(int k, const FieldAverageArgs& a) {
+    float weight = 0.0f, sum = 0.0f;
+    forEachNeighbour(a.grid, a.position, a.point[k], a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3, float r2) {
+        const float w = a.mass[j] * cubicW(a.kernel, sqrtf(r2));
+        weight += w;
+        sum += w * a.value[j];
+    });
+    a.average[k] = weight > 0.0f ? sum / weight : 0.0f;
+}
+
 }  // namespace mmsim

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 #include "kernels/field_sample.h"
 #include "solver/launch.h"
@@ -13,6 +14,8 @@ namespace {
 const char* const kPoint = "sample_point";
 const char* const kDensity = "sample_density";
 const char* const kVelocity = "sample_velocity";
+const char* const kAverage = "sample_average";
+std::string averagedField(int k) { return "averaged_" + std::to_string(k); }
 }  // namespace
 
 FieldSampler::FieldSampler(Backend backend, const KernelParams& kernel)
@@ -23,9 +26,15 @@ FieldSampler::FieldSampler(Backend backend, const KernelParams& kernel)
 }
 
 void FieldSampler::setParticles(const std::vector<uint32_t>& position, const std::vector<uint32_t>& mass,
-                                const std::vector<uint32_t>& material, const std::vector<uint32_t>& velocity) {
+                                const std::vector<uint32_t>& material, const std::vector<uint32_t>& velocity,
+                                const std::vector<std::vector<uint32_t>>& averaged) {
     const int n = int(mass.size());
+    for (int k = averagedCount_; k < int(averaged.size()); ++k)
+        particles_.addField({averagedField(k), FieldType::Float32, 1, "", "field to average"});
+    averagedCount_ = std::max(averagedCount_, int(averaged.size()));
     particles_.resize(n);
+    for (std::size_t k = 0; k < averaged.size(); ++k) particles_.uploadWords(averagedField(int(k)), averaged[k]);
+    averaged_ = int(averaged.size());
     particles_.uploadWords(field::position, position);
     particles_.uploadWords(field::mass, mass);
     particles_.uploadWords(field::material, material);
@@ -55,6 +64,7 @@ SampledFields FieldSampler::sample(const std::vector<Vec3>& points, const std::v
     samples.addField({kPoint, FieldType::Float32, 3, "m", "sample point"});
     samples.addField({kDensity, FieldType::Float32, 1, "kg/m^3", "sampled density"});
     samples.addField({kVelocity, FieldType::Float32, 3, "m/s", "sampled velocity"});
+    samples.addField({kAverage, FieldType::Float32, 1, "", "sampled average"});
     samples.resize(n);
     std::vector<float> flat(3 * std::size_t(n));
     std::memcpy(flat.data(), points.data(), flat.size() * sizeof(float));
@@ -77,6 +87,12 @@ SampledFields FieldSampler::sample(const std::vector<Vec3>& points, const std::v
         one.velocity = nullptr;
         parallelFor(backend_, "sample_material_density", n, MM_DEVICE_LAMBDA(int k) { sampleFields(k, one); });
         out.materialDensity.push_back(samples.downloadFloats(kDensity));
+    }
+    for (int f = 0; f < averaged_; ++f) {
+        const FieldAverageArgs avg{a.point, a.position, a.mass, particles_.get<float>(averagedField(f)),
+                                   a.grid, kernel_, samples.get<float>(kAverage)};
+        parallelFor(backend_, "sample_average", n, MM_DEVICE_LAMBDA(int k) { sampleAverage(k, avg); });
+        out.averages.push_back(samples.downloadFloats(kAverage));
     }
     return out;
 }

@@ -15,6 +15,7 @@ struct SampledFields {
     std::vector<float> density;                        // rho(x) of all particles, kg/m^3
     std::vector<std::vector<float>> materialDensity;   // rho_k(x), one per requested material
     std::vector<Vec3> velocity;                        // mass-weighted velocity, when asked for
+    std::vector<std::vector<float>> averages;          // mass-weighted averages of the scalar fields set
 };
 
 class FieldSampler {
@@ -22,9 +23,11 @@ public:
     FieldSampler(Backend backend, const KernelParams& kernel);
 
     /// The particles of one frame as raw 4-byte words (ParticleFrame layout): positions and
-    /// velocities 3 words each; `velocity` may be empty when no velocity is sampled.
+    /// velocities 3 words each; `velocity` may be empty when no velocity is sampled. `averaged`:
+    /// scalar fields (one word per particle) whose mass-weighted averages sample() returns.
     void setParticles(const std::vector<uint32_t>& position, const std::vector<uint32_t>& mass,
-                      const std::vector<uint32_t>& material, const std::vector<uint32_t>& velocity);
+                      const std::vector<uint32_t>& material, const std::vector<uint32_t>& velocity,
+                      const std::vector<std::vector<uint32_t>>& averaged = {});
 
     SampledFields sample(const std::vector<Vec3>& points, const std::vector<int>& materials, bool velocity);
 
@@ -34,6 +37,8 @@ private:
     ParticleStore particles_;
     Vec3 lower_{}, upper_{};
     bool hasVelocity_ = false;
+    int averagedCount_ = 0;  // averaged fields in the store
+    int averaged_ = 0;       // of them, set for this frame
 };
 
 }  // namespace mmsim

@@ -17,6 +17,7 @@ add_executable(mmsim_tests
   vdb_cache_test.cpp
   frame_writer_test.cpp
   mesh_source_test.cpp
+  heat_conduction_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)

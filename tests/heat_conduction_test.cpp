@@ -1,0 +1,122 @@
+// Heat conduction (modules/heat_module.cpp, kernels/heat.h) on a bar of two materials at rest,
+// with no gravity, so that only temperature evolves. Against the analytic solution of two
+// semi-infinite media in contact (Carslaw & Jaeger 1959, section 2.15): the contact temperature
+// is the effusivity-weighted mean T_c = (e1 T1 + e2 T2) / (e1 + e2), e = sqrt(k rho c), and on
+// each side T = T_c + (T_side - T_c) erf(|x| / (2 sqrt(a t))), a = k / (rho c).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "modules/heat_module.h"
+#include "tests/validation_support.h"
+
+using namespace mmsim;
+
+namespace {
+
+struct Side {
+    double density, heatCapacity, conductivity, temperature;
+    double effusivity() const { return std::sqrt(conductivity * density * heatCapacity); }
+    double diffusivity() const { return conductivity / (density * heatCapacity); }
+};
+
+// A bar of 60 x 14 x 14 particles along x at rest, `cold` on x < 0, `hot` on x > 0. The
+// diffusivities (near 0.017 m^2/s) are chosen so that the fronts spread several spacings in
+// about a hundred steps of the diffusion limit.
+nlohmann::json barScene(const Side& cold, const Side& hot) {
+    auto material = [](const Side& s) {
+        return nlohmann::json{{"kind", "fluid"}, {"density", s.density}, {"speed_of_sound", 1},
+                              {"conductivity", s.conductivity}, {"heat_capacity", s.heatCapacity}};
+    };
+    nlohmann::json scene = nlohmann::json::parse(R"({
+      "name": "heat_bar",
+      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "sources": [
+        {"shape": "box", "min": [-0.3, 0, 0], "max": [0, 0.14, 0.14], "material": "cold"},
+        {"shape": "box", "min": [0, 0, 0], "max": [0.3, 0.14, 0.14], "material": "hot"}
+      ]
+    })");
+    scene["materials"] = {{"cold", material(cold)}, {"hot", material(hot)}};
+    scene["sources"][0]["temperature"] = cold.temperature;
+    scene["sources"][1]["temperature"] = hot.temperature;
+    return scene;
+}
+
+struct BarResult {
+    double contactExact = 0.0;  // K
+    double worstError = 0.0;    // K, over the bar's core
+    double layerCold = 0.0, layerHot = 0.0;  // K, mean of the particle layers at x = -/+ dx / 2
+    double energyChange = 0.0;  // relative change of sum m c T
+};
+
+BarResult runBar(const Side& cold, const Side& hot, double t) {
+    const Scene scene = parseScene(barScene(cold, hot));
+    Simulation sim(buildSetup(scene, Backend::Cpu));
+    sim.initialize();
+    auto energy = [&] {
+        const std::vector<float> T = sim.particles().downloadFloats(field::temperature);
+        const std::vector<float> m = sim.particles().downloadFloats(field::mass);
+        const std::vector<uint32_t> mat = sim.particles().downloadWords(field::material);
+        double e = 0.0;
+        for (std::size_t i = 0; i < T.size(); ++i) e += double(m[i]) * (mat[i] == 0 ? cold : hot).heatCapacity * T[i];
+        return e;
+    };
+    const double e0 = energy();
+    sim.advanceTo(t);
+    BarResult r;
+    r.energyChange = (energy() - e0) / e0;
+    const double Tc = (cold.effusivity() * cold.temperature + hot.effusivity() * hot.temperature) /
+                      (cold.effusivity() + hot.effusivity());
+    r.contactExact = Tc;
+    const std::vector<Vec3> x = test::positionsOf(sim);
+    const std::vector<float> T = sim.particles().downloadFloats(field::temperature);
+    double nearCold = 0.0, nearHot = 0.0;
+    int nCold = 0, nHot = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        // The core: more than 4 spacings (1.5 H) from the bar's sides, where every particle has
+        // its full neighbourhood and the problem is one-dimensional.
+        if (std::fabs(x[i].y - 0.07) > 0.03 || std::fabs(x[i].z - 0.07) > 0.03) continue;
+        const double xi = x[i].x;
+        const Side& side = xi < 0 ? cold : hot;
+        const double exact = Tc + (side.temperature - Tc) * std::erf(std::fabs(xi) / (2.0 * std::sqrt(side.diffusivity() * t)));
+        r.worstError = std::max(r.worstError, std::fabs(T[i] - exact));
+        if (std::fabs(xi + 0.005) < 1e-4) nearCold += T[i], ++nCold;
+        if (std::fabs(xi - 0.005) < 1e-4) nearHot += T[i], ++nHot;
+    }
+    r.layerCold = nearCold / nCold;
+    r.layerHot = nearHot / nHot;
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("conduction across a jump in conductivity follows the erf solution and the effusivity contact temperature",
+          "[validation][heat]") {
+    // One diffusivity, 0.0169 m^2/s, on both sides, conductivities 16.9 and 4.225 W/(m K):
+    // effusivities 130 and 32.5, contact temperature 320 K. The arithmetic mean of the
+    // conductivities would pass 1.6 times the harmonic mean's flux across the interface.
+    const Side cold{1000.0, 1.0, 16.9, 300.0}, hot{250.0, 1.0, 4.225, 400.0};
+    const BarResult r = runBar(cold, hot, 0.1);
+    // With one diffusivity, the layers at -/+ d read T_c + (T_side - T_c) E with one factor E:
+    // two equations that give T_c from the simulation alone.
+    const double T1 = cold.temperature, T2 = hot.temperature;
+    const double contact = (r.layerHot * T1 - r.layerCold * T2) / (r.layerHot - r.layerCold + T1 - T2);
+    WARN("worst error " << r.worstError << " K of a 100 K jump; contact " << contact << " K against "
+                        << r.contactExact << " K; energy change " << r.energyChange);
+    // 1.6 % of the jump: the SPH Laplacian on a lattice of H = 2.6 spacings, fronts several
+    // kernels wide (README, Heat: measured error, and what an arithmetic mean gives).
+    CHECK(r.worstError < 1.6);
+    CHECK(std::fabs(contact - r.contactExact) < 2.0);
+    // Heat is exchanged pairwise and antisymmetrically: conserved to float rounding.
+    CHECK(std::fabs(r.energyChange) < 1e-6);
+}
+
+TEST_CASE("conduction between materials of different heat capacity follows the erf solution", "[validation][heat]") {
+    // One conductivity, heat capacities per volume 1000 and 4000 J/(m^3 K): the hot side
+    // diffuses 4 times slower, contact temperature 366.7 K.
+    const Side cold{1000.0, 1.0, 16.9, 300.0}, hot{2000.0, 2.0, 16.9, 400.0};
+    const BarResult r = runBar(cold, hot, 0.1);
+    WARN("worst error " << r.worstError << " K of a 100 K jump; energy change " << r.energyChange);
+    CHECK(r.worstError < 1.6);
+    CHECK(std::fabs(r.energyChange) < 1e-6);
+}
