@@ -62,6 +62,7 @@ set(HOST_SOURCES
   modules/registry.cpp
   io/json_reader.cpp
   io/scene.cpp
+  io/scene_keys.cpp
   io/scene_setup.cpp
   io/particle_frame_hdf5.cpp
   driver/run_scene.cpp

@@ -1,4 +1,4 @@
-// mmsim command line: run, check, bench, info. Wiring only; the work is in
+// mmsim command line: run, check, bench, info, keys. Wiring only; the work is in
 // driver/ (run and bench), io/ (formats) and solver/.
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/basic_file_sink.h>
@@ -9,7 +9,9 @@
 #include <csignal>
 #include <unistd.h>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <optional>
 #include <regex>
 
@@ -18,6 +20,7 @@
 #include "driver/run_scene.h"
 #include "driver/run_summary.h"
 #include "io/scene.h"
+#include "io/scene_keys.h"
 #include "io/scene_setup.h"
 #include "driver/exit_codes.h"
 
@@ -164,6 +167,24 @@ int cmdRun(const CommonOptions& o, const RunFlags& flags) {
     return 0;
 }
 
+/// The modules' scene-key tables, or configs/README.md (or another file) with its generated
+/// blocks brought up to date.
+int cmdKeys(const std::string& updatePath) {
+    if (updatePath.empty()) {
+        for (const char* where : {"materials", "sources", "boundaries"}) std::cout << sceneKeysBlock(where) << "\n\n";
+        return 0;
+    }
+    std::ifstream in(updatePath);
+    if (!in) throw Error(ErrorKind::MissingInput, updatePath + ": cannot open");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string updated = updateSceneKeyTables(text.str());
+    std::ofstream out(updatePath);
+    out << updated;
+    if (!out) throw Error(ErrorKind::IoError, updatePath + ": cannot write");
+    return 0;
+}
+
 int cmdInfo(const std::string& path, bool asJson) {
     const nlohmann::json info = describeCache(path);
     std::cout << (asJson ? info.dump(2) + "\n" : formatCacheInfo(info)) << std::flush;
@@ -231,6 +252,10 @@ int main(int argc, char** argv) {
     bench->add_option("--warmup", benchWarmup, "untimed steps first")->check(CLI::NonNegativeNumber);
     bench->add_flag("--json", benchJson, "one JSON line on stdout");
 
+    std::string keysUpdate;
+    CLI::App* keys = app.add_subcommand("keys", "print the scene keys each module declares (configs/README.md's tables)");
+    keys->add_option("--update", keysUpdate, "rewrite the generated tables in this file (configs/README.md)");
+
     std::string infoPath;
     bool infoJson = false;
     CLI::App* info = app.add_subcommand("info", "describe a cache: a .h5 or .vdb frame, or a folder of them");
@@ -260,6 +285,7 @@ int main(int argc, char** argv) {
         }
         if (*check) return cmdCheck(checkOpts);
         if (*info) return cmdInfo(infoPath, infoJson);
+        if (*keys) return cmdKeys(keysUpdate);
         if (*bench) {
             setCpuThreads(benchOpts.threads);
             return cmdBench(benchOpts, benchSteps, benchWarmup, benchJson);

@@ -22,8 +22,8 @@ ModuleSpec fixedModuleSpec() {
     m.keysOn = KeysOn::Always;
     m.forces = ForceRole::Constrains;
     m.sourceKeys = {booleanKey("fixed", false,
-                               "the source's particles are held still: part of the body (they carry its stress) "
-                               "but never move; a clamp")};
+                               "particles held still: clamps and supports that carry a solid's stress (boundaries "
+                               "carry only pressure)")};
     FieldSpec fixed{field::fixed, FieldType::UInt32, 1, "1", "1 for particles held still"};
     fixed.initialKey = "fixed";
     m.particleFields = {fixed};

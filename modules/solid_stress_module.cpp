@@ -100,9 +100,9 @@ ModuleSpec solidStressModuleSpec() {
     m.forces = ForceRole::Adds;
     const std::vector<std::string> plasticAndGranular = {"plastic", "granular"};
     ParameterSpec returnMapping =
-        booleanKey("return_mapping", true, "stress scaling back onto the yield cone after each update (Bui et al. 2008)");
+        booleanKey("return_mapping", true, "scale the stress back onto the yield cone after each update (Bui et al. 2008)");
     returnMapping.computedDefault = [](const ParameterValues& v) { return v.number("cohesion") == 0.0 ? 1.0 : 0.0; };
-    returnMapping.computedDefaultText = "true when cohesion = 0 (the paper: dry sand is return-mapped, wet sand not)";
+    returnMapping.computedDefaultText = "true when cohesion is 0 (the paper uses it for dry sand, not for wet)";
     m.materialKeys = {
         numberKey("artificial_viscosity", "", 0.1, Range::closed(0.0, 10.0), "Monaghan's alpha"),
         requiredNumberKey("youngs_modulus", "Pa", Range::positive(),
@@ -112,19 +112,22 @@ ModuleSpec solidStressModuleSpec() {
                   "epsilon of Monaghan's artificial stress against the tensile instability (Gray et al. 2001)"),
         forKinds(choiceKey("stress_operators", "sph", {"sph", "quadratic_fit"},
                            "`sph`: the paper's SPH sums. `quadratic_fit`: quadratic moving-least-squares gradient and "
-                           "its adjoint force, exact for spin and bending at edges and corners; walls take part in "
-                           "the fit as a free-slip mirror while in contact (README, Solids)"),
+                           "its adjoint force, exact for spin and bending at edges and corners (rotating cube, "
+                           "cantilever 3.9 %); walls take part in the fit as a free-slip mirror while in contact; "
+                           "runs the 4 mm jelly (README, Solids) at 3.9 times the steps"),
                  {"elastic", "plastic"}),
         // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
         forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),
         forKinds(requiredNumberKey("cohesion", "Pa", Range::positive(),
-                                   "k_c of Drucker-Prager; with phi = 0 the yield stress sqrt(J2) = 2 k_c / sqrt 3"),
+                                   "k_c of Drucker-Prager; with phi = 0 the yield stress is sqrt(J2) = 2 k_c / sqrt 3"),
                  {"plastic"}),
         forKinds(numberKey("friction_angle", "degrees", 0.0, Range{0.0, 90.0, false, true}, "phi"), {"plastic"}),
         forKinds(requiredNumberKey("friction_angle", "degrees", Range{0.0, 90.0, true, true}, "phi"), {"granular"}),
         forKinds(numberKey("cohesion", "Pa", 0.0, Range::nonNegative(), "k_c of Drucker-Prager (wet sand)"), {"granular"}),
         forKinds(returnMapping, {"granular"}),
-        forKinds(booleanKey("tension_cracking", true, "no tension beyond the yield cone's apex: p >= -gamma_c / (3 alpha)"),
+        forKinds(booleanKey("tension_cracking", true,
+                            "pressure never below the cone's apex -gamma_c / (3 alpha) (0 for dry sand); false "
+                            "reproduces the paper's figure 7e"),
                  {"granular"}),
         forKinds(numberKey("dilatancy_angle", "degrees", 0.0, Range{0.0, 90.0, false, true},
                            "psi, at most friction_angle (0 in the paper)"),

@@ -73,11 +73,17 @@ ModuleSpec wcsphModuleSpec() {
                   "kinematic viscosity nu (Morris et al. 1997); adds the limit dt <= 0.125 h^2 / nu"),
     };
     m.sourceKeys = {choiceKey("initial_pressure", "zero", {"zero", "hydrostatic"},
-                              "`hydrostatic`: the source starts at the pressure rho0 |g| depth of its own depth, "
-                              "with the density the equation of state gives for it (no acoustic transient)")};
+                              "`hydrostatic`: each particle starts at the pressure of its depth below the source's top, "
+                              "rho0 g depth, and the density the Tait equation gives for it (water at rest in a "
+                              "container: no start-up transient)")};
     m.boundaryKeys = {
-        numberKey("viscosity", "", 0.0, Range::closed(0.0, 10.0), "Monaghan alpha against this boundary; 0 = free slip"),
-        numberKey("friction", "", 0.0, Range::closed(0.0, 10.0), "Coulomb friction coefficient mu against this boundary"),
+        numberKey("viscosity", "", 0.0, Range::closed(0.0, 10.0),
+                  "Monaghan alpha against this boundary: a viscous wall drag (it weakens as the spacing shrinks); "
+                  "0 = free slip"),
+        numberKey("friction", "", 0.0, Range::closed(0.0, 10.0),
+                  "Coulomb friction coefficient mu: the tangential deceleration is at most mu times the wall's "
+                  "push, and never reverses a particle; what sand and solids resting on a floor need (tan 30 deg = "
+                  "0.58)"),
     };
     FieldSpec viscosity{boundary_field::viscosity, FieldType::Float32, 1, "1", "artificial viscosity against the wall"};
     viscosity.initialKey = "viscosity";
