@@ -59,6 +59,7 @@ set(DEVICE_SOURCES
 set(HOST_SOURCES
   solver/backend_cpu.cpp
   solver/parameters.cpp
+  solver/material_constants.cpp
   modules/registry.cpp
   io/json_reader.cpp
   io/scene.cpp
