@@ -5,17 +5,13 @@
 // A material's stress_operators = "quadratic_fit" (elastic and plastic bodies); "sph" takes the
 // paper's sums (kernels/sph_stress_operators.h), and both are dispatched from here.
 // Walls are members of each particle's fit, as a free-slip mirror of the body
-// (wallGhostVelocityOffset), and push with the adjoint of that. When the walls were left to the
-// fluid pass's SPH push instead, it did not balance the fit's traction at the body's lower face,
-// and a jelly dropped on its edge sank through the floor (tests/solid_wall_contact_test.cpp).
+// (wallGhostVelocityOffset), and push with the adjoint of that, so that the walls balance the
+// fit's traction at the body's face.
 //
-// Why not the paper's spiky gradient with a first-order (Bonet & Lok 1999) correction: at a free
-// surface a one-sided neighbourhood differentiates the bending field u_x = -kappa x y as if it
-// were read from inside the surface, so a first-order scheme bends like a beam half a spacing
-// thinner than its particles (+17 % period at 6 particles across); at edges and corners, where
-// the correction matrix is near singular, an uncorrected gradient reads rigid spin as strain,
-// and a spinning cube tears (tests/rotating_cube_test.cpp, where every variant is measured).
-// A quadratic fit is exact for the bending field and for rigid motion everywhere.
+// Why a quadratic fit: a first-order (Bonet & Lok 1999) gradient reads the bending field at a
+// free surface as if from inside it, and at edges and corners reads rigid spin as strain; the
+// quadratic fit is exact for bending and rigid motion everywhere (README, Solids, has the
+// measurements of each variant).
 //
 // The fit, for particle i and its neighbours j of the same material, d = (x_j - x_i) / h:
 //   P(d) = (dx, dy, dz, dx^2, dy^2, dz^2, dx dy, dy dz, dx dz),
@@ -52,10 +48,8 @@ struct SolidOperatorRows {
 constexpr float kSolidOperatorRidge = 1e-3f;
 
 /// The nine-term fit needs at least this many neighbours of the particle's own body (walls not
-/// counted). A lattice corner has 19 within H = 2.6 spacings. With fewer, only the ridge bounds
-/// the quadratic terms, and the weights grow (nine times a full neighbourhood's for four nearly
-/// coplanar neighbours, tests/solid_operators_test.cpp): particles torn off the elastic jelly at
-/// its impact at 4 mm went into a step-to-step oscillation with such weights.
+/// counted; a lattice corner has 19 within H = 2.6 spacings). With fewer, only the ridge bounds
+/// the quadratic terms, and the weights grow without bound (tests/solid_operators_test.cpp).
 constexpr int kMinQuadraticFitMembers = 12;
 
 /// The linear fit is taken where every squared pivot of its normalised moments is at least this:
@@ -72,9 +66,7 @@ constexpr float kCubicSplineSecondMoment = 0.3f;
 /// The elastic time-step bound dt <= cfl kSolidWaveStepFactor / max_i (c_P sum_j |w_ij|).
 /// The fastest elastic mode of the discrete operators is at most omega = c_P max_i sum_j |w_ij|
 /// (a row-sum bound on the gradient and its adjoint), and leapfrog is stable for omega dt <= 2;
-/// at the default cfl 0.4 the factor 4 takes 0.8 of that. (Measured in the rotating cube,
-/// tests/rotating_cube_test.cpp: stable at the full limit; the step that the sound speed alone
-/// gives, about 1.5 times the limit there, explodes after three turns.)
+/// at the default cfl 0.4 the factor 4 takes 0.8 of that.
 constexpr float kSolidWaveStepFactor = 4.0f;
 
 MM_INLINE void quadraticBasis(Vec3 d, float P[9]) {
@@ -140,20 +132,16 @@ MM_INLINE Vec3 wallGhostVelocityOffset(Vec3 vi, Vec3 wallNormal) {
 }
 
 /// A wall takes part in a particle's fit only once one of its particles is closer than this
-/// many spacings: 1 for a body particle resting over a wall particle, 1.22 for one over the
-/// middle of a wall cell. Engaged from the kernel's reach instead (2.6 spacings), the mirror met
-/// a falling body early and held it off: the lowest centre of a block dropped on its edge came
-/// no closer than 0.86 spacings to the floor (0.43 with this), and the elastic jelly rested with
-/// its lowest centres at 1.07 spacings, where a block set down rests at 0.49.
+/// many spacings (1 for a body particle resting over a wall particle, 1.22 over the middle of a
+/// wall cell): engaged from the kernel's reach, the mirror would meet a falling body early and
+/// hold it off the floor.
 constexpr float kWallContactSpacings = 1.25f;
 
 /// Whether a wall in reach (kWallContactSpacings) is in contact with particle i, and so a
 /// member of its fit: while it approaches the wall, or while its stress presses on it,
 /// n . sigma_i n < 0 for the total stress sigma = s - p I. A mirror held in the fit as the body
 /// leaves the wall would read the leaving as tension and pull the body back (the adjoint push
-/// pulls); an elastic jelly's lowest layer then stayed on the floor as the jelly rebounded, and
-/// its torn-off particles blew up (configs/jelly.json at 4 mm). The contact is unilateral, as a
-/// floor is.
+/// pulls). The contact is unilateral, as a floor is.
 MM_INLINE bool wallsInFit(Vec3 vi, Vec3 wallNormal, const SymTensor& s, float p) {
     if (!(dot(wallNormal, wallNormal) > 0.0f)) return false;
     if (dot(vi, wallNormal) < 0.0f) return true;
