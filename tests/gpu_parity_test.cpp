@@ -14,6 +14,7 @@
 // spacing.
 // Tagged [gpu]: it needs a CUDA device (ctest label gpu).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -132,6 +133,26 @@ TEST_CASE("CPU and CUDA backends agree on the dam break", "[gpu]") {
     const Scene scene = test::loadConfig("dam_break.json");
     Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
     checkParity(scene, 400, cpu, gpu);
+}
+
+TEST_CASE("CPU and CUDA backends agree on heat conduction (a dam break on a hot floor)", "[gpu]") {
+    // The heat module on top of the flow: water at 280 K on a floor held at 360 K, conducting
+    // strongly enough (k = 600 W/(m K)) that the floor warms the water within 400 steps.
+    // Temperatures follow positions, so they may differ by what 1 % of a spacing moves across
+    // the floor's gradient: within 1 % of the 80 K range.
+    REQUIRE(cudaAvailable());
+    const Scene scene = test::loadConfig("dam_break.json",
+                                         {"materials.water.conductivity=600", "materials.water.heat_capacity=4186",
+                                          "sources.0.temperature=280", "boundaries.1.temperature=360",
+                                          "boundaries.1.conductivity=600"});
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    checkParity(scene, 400, cpu, gpu);
+    const std::vector<float> T = cpu.particles().downloadFloats("temperature");
+    const double warmest = *std::max_element(T.begin(), T.end());
+    const double worst = maxDifference(cpu, gpu, "temperature", nullptr);
+    WARN("heat: warmest particle " << warmest << " K; CPU and CUDA temperatures within " << worst << " K");
+    CHECK(warmest > 281.0);
+    CHECK(worst < 0.8);
 }
 
 TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") { checkJellyParity({}); }
