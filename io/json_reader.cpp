@@ -9,12 +9,6 @@
 namespace mmsim {
 
 namespace {
-std::string formatNumber(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
 const char* typeName(const nlohmann::json& v) {
     if (v.is_number()) return "a number";
     if (v.is_boolean()) return "a boolean";

@@ -6,13 +6,11 @@
 
 namespace mmsim {
 
-namespace {
 std::string formatNumber(double v) {
     std::ostringstream s;
     s << v;
     return s.str();
 }
-}  // namespace
 
 bool Range::contains(double v) const {
     if (!std::isfinite(v)) return false;

@@ -10,6 +10,9 @@
 
 namespace mmsim {
 
+/// A number as scene errors and docs print it: the shortest form that reads back ("0.05", "1e-09").
+std::string formatNumber(double v);
+
 /// An allowed interval, printed in error messages and docs ("> 0", "in [0, 90)").
 struct Range {
     double lo = -1e300, hi = 1e300;

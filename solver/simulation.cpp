@@ -11,14 +11,6 @@
 
 namespace mmsim {
 
-namespace {
-std::string formatNumber(double v) {
-    std::ostringstream os;
-    os << v;
-    return os.str();
-}
-}  // namespace
-
 Simulation::Simulation(const SimulationSetup& s)
     : backend_(s.backend), kernel_(makeKernelParams(s.supportRadius)), gravity_(s.gravity), limits_(s.timeStep),
       particles_(s.backend), boundary_(s.backend),
