@@ -4,6 +4,7 @@
 // is the effusivity-weighted mean T_c = (e1 T1 + e2 T2) / (e1 + e2), e = sqrt(k rho c), and on
 // each side T = T_c + (T_side - T_c) erf(|x| / (2 sqrt(a t))), a = k / (rho c).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -119,4 +120,28 @@ TEST_CASE("conduction between materials of different heat capacity follows the e
     WARN("worst error " << r.worstError << " K of a 100 K jump; energy change " << r.energyChange);
     CHECK(r.worstError < 1.6);
     CHECK(std::fabs(r.energyChange) < 1e-6);
+}
+
+TEST_CASE("a restored heat state continues bit for bit", "[unit][heat]") {
+    // The temperatures of particles and walls are state: saved, restored, and stepped on exactly.
+    nlohmann::json d = barScene({1000.0, 1.0, 16.9, 300.0}, {250.0, 1.0, 4.225, 400.0});
+    d["boundaries"] = nlohmann::json::parse(
+        R"([{"shape": "box", "min": [-0.3, -0.01, 0], "max": [0.3, 0, 0.14], "mode": "solid",
+             "temperature": 500, "conductivity": 10}])");
+    const Scene scene = parseScene(d);
+    Simulation straight(buildSetup(scene, Backend::Cpu)), first(buildSetup(scene, Backend::Cpu)),
+        resumed(buildSetup(scene, Backend::Cpu));
+    straight.initialize();
+    first.initialize();
+    resumed.initialize();
+    for (int k = 0; k < 20; ++k) straight.step(1e-3f);
+    for (int k = 0; k < 10; ++k) first.step(1e-3f);
+    resumed.restoreState(first.saveState());
+    for (int k = 0; k < 10; ++k) resumed.step(1e-3f);
+    CHECK(straight.particles().downloadWords("temperature") == resumed.particles().downloadWords("temperature"));
+    CHECK(straight.boundaryParticles().downloadWords("temperature") ==
+          resumed.boundaryParticles().downloadWords("temperature"));
+    // The wall warmed the bar: heat came in through it.
+    const std::vector<float> T = straight.particles().downloadFloats("temperature");
+    CHECK(*std::max_element(T.begin(), T.end()) > 400.0f);
 }
