@@ -39,8 +39,9 @@ std::string sceneKeysTable(const std::string& where) {
     }
     for (const ModuleSpec& m : registeredModules()) {
         for (const ParameterSpec& p : m.*keys) {
-            std::string kinds = p.kinds.empty() ? (m.kinds.empty() || m.keysOn != KeysOn::ForKinds ? "all" : join(m.kinds, "`"))
-                                                : join(p.kinds, "`");
+            // A key without kinds of its own applies to the module's kinds, or to every kind.
+            const bool everyKind = m.kinds.empty() || m.keysOn != KeysOn::ForKinds;
+            const std::string kinds = !p.kinds.empty() ? join(p.kinds, "`") : everyKind ? "all" : join(m.kinds, "`");
             os << "| `" << p.key << "` | " << m.name << " |" << (materials ? " " + kinds + " |" : "") << " " << p.unit
                << " | " << p.describeDefault() << " | " << p.describeAllowed() << " | " << p.meaning << " |\n";
         }

@@ -73,7 +73,8 @@ ModuleSpec heatModuleSpec() {
     m.create = [](const SimulationSetup& s) {
         std::vector<HeatMaterial> materials;
         float wallConductivity = 0.0f, maxDiffusivity = 0.0f;
-        for (const ParameterValues& b : s.boundaryValues) wallConductivity = std::max(wallConductivity, float(b.number("conductivity")));
+        for (const ParameterValues& b : s.boundaryValues)
+            wallConductivity = std::max(wallConductivity, float(b.number("conductivity")));
         for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
             const ParameterValues& v = s.materialValues[k];
             const HeatMaterial h{float(v.number("conductivity")), float(v.number("heat_capacity"))};

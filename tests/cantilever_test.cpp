@@ -40,7 +40,8 @@ TEST_CASE("cantilever beam oscillates at its first-mode frequency within 5 %", "
     };
     const double tipShape = mode(L), V0 = 0.02;  // m/s at the tip: amplitude about h / 20
     for (std::size_t i = 0; i < setup.position.size(); ++i)
-        if (!setup.sourceValues[setup.sourceOf[i]].flag("fixed")) setup.velocity[i].y = float(V0 * mode(setup.position[i].x) / tipShape);
+        if (!setup.sourceValues[setup.sourceOf[i]].flag("fixed"))
+            setup.velocity[i].y = float(V0 * mode(setup.position[i].x) / tipShape);
 
     const double omega = (kL / L) * (kL / L) * std::sqrt(E * h * h / (12.0 * rho));
     const double period = 2.0 * 3.14159265358979 / omega;

@@ -79,7 +79,8 @@ BarResult runBar(const Side& cold, const Side& hot, double t) {
         if (std::fabs(x[i].y - 0.07) > 0.03 || std::fabs(x[i].z - 0.07) > 0.03) continue;
         const double xi = x[i].x;
         const Side& side = xi < 0 ? cold : hot;
-        const double exact = Tc + (side.temperature - Tc) * std::erf(std::fabs(xi) / (2.0 * std::sqrt(side.diffusivity() * t)));
+        const double front = 2.0 * std::sqrt(side.diffusivity() * t);
+        const double exact = Tc + (side.temperature - Tc) * std::erf(std::fabs(xi) / front);
         r.worstError = std::max(r.worstError, std::fabs(T[i] - exact));
         if (std::fabs(xi + 0.005) < 1e-4) nearCold += T[i], ++nCold;
         if (std::fabs(xi - 0.005) < 1e-4) nearHot += T[i], ++nHot;

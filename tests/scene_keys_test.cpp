@@ -50,7 +50,8 @@ TEST_CASE("configs/README.md holds the scene-key tables of the registered module
     // Out of date: run `mmsim keys --update configs/README.md`.
     CHECK(updateSceneKeyTables(text.str()) == text.str());
     for (const ModuleSpec& m : registeredModules())
-        for (const ParameterSpec& p : m.materialKeys) CHECK(text.str().find("| `" + p.key + "` | " + m.name) != std::string::npos);
+        for (const ParameterSpec& p : m.materialKeys)
+            CHECK(text.str().find("| `" + p.key + "` | " + m.name) != std::string::npos);
 }
 
 TEST_CASE("a module's keys exist only where it is on, and turn on the modules that need them", "[unit][scene]") {
