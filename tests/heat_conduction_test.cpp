@@ -146,3 +146,37 @@ TEST_CASE("a restored heat state continues bit for bit", "[unit][heat]") {
     const std::vector<float> T = straight.particles().downloadFloats("temperature");
     CHECK(*std::max_element(T.begin(), T.end()) > 400.0f);
 }
+
+TEST_CASE("a wall held at a temperature heats a bar as the erf solution says", "[validation][heat]") {
+    // The bar's cold half alone, on a wall of three lattice layers held at 400 K with the bar's
+    // own conductivity: to the bar the wall is a medium of infinite heat capacity. The held
+    // value is each wall particle's own, so the plane held at 400 K is that of the first wall
+    // layer's centres, half a spacing behind the wall's face (x = 0.025 m), and from there
+    // T = 400 - 100 erf(x / (2 sqrt(a t))). (Measured from the face instead, the bar is 8 K
+    // colder at its first layer: the offset is the spacing's, and shrinks with it.)
+    nlohmann::json d = barScene({1000.0, 1.0, 16.9, 300.0}, {1000.0, 1.0, 16.9, 300.0});
+    d["sources"].erase(1);
+    d["materials"].erase("hot");
+    d["boundaries"] = nlohmann::json::parse(
+        R"([{"shape": "box", "min": [0, 0, 0], "max": [0.03, 0.14, 0.14], "mode": "solid",
+             "temperature": 400, "conductivity": 16.9}])");
+    d["sources"][0]["min"] = {0.03, 0.0, 0.0};
+    d["sources"][0]["max"] = {0.6, 0.14, 0.14};
+    const Scene scene = parseScene(d);
+    Simulation sim(buildSetup(scene, Backend::Cpu));
+    sim.initialize();
+    const double t = 0.1, a = 16.9 / 1000.0;
+    sim.advanceTo(t);
+    const std::vector<Vec3> x = test::positionsOf(sim);
+    const std::vector<float> T = sim.particles().downloadFloats(field::temperature);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        if (std::fabs(x[i].y - 0.07) > 0.03 || std::fabs(x[i].z - 0.07) > 0.03) continue;
+        const double exact = 400.0 - 100.0 * std::erf((x[i].x - 0.025) / (2.0 * std::sqrt(a * t)));
+        worst = std::max(worst, std::fabs(T[i] - exact));
+    }
+    WARN("held wall: worst error " << worst << " K of a 100 K jump");
+    // 2.5 % of the jump: the held plane sits half a spacing behind the face to first order only
+    // (measured 1.9 K; an insulated wall, or one at the bar's temperature, is off by tens of K).
+    CHECK(worst < 2.5);
+}
