@@ -94,6 +94,7 @@ ModuleSpec wcsphModuleSpec() {
     m.boundaryFields = {viscosity, friction,
                         {boundary_field::pressure, FieldType::Float32, 1, "Pa", "pressure extrapolated from the fluid"},
                         densityRatio};
+    m.reads = {field::solidVelocityGradient};  // the continuity of quadratic-fit solids
     m.create = [](const SimulationSetup& s) { return std::make_unique<WcsphModule>(s.backend, s.materials); };
     return m;
 }

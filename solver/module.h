@@ -86,6 +86,8 @@ struct ModuleSpec {
     ForceRole forces = ForceRole::None;
     std::vector<ParameterSpec> materialKeys, sourceKeys, boundaryKeys;
     std::vector<FieldSpec> particleFields, boundaryFields;
+    /// Fields of other modules it reads where the scene has them (a coupling; null where not).
+    std::vector<std::string> reads;
     std::vector<GridSpec> grids;
     /// Rules between a material's keys ("dilatancy_angle must not exceed friction_angle");
     /// throws a scene error naming the key under `path`.

@@ -97,3 +97,14 @@ TEST_CASE("a heat scene carries temperature in its particles, boundaries, frames
     CHECK(std::count(plainCached.begin(), plainCached.end(), "temperature") == 0);
     CHECK_FALSE(Simulation(buildSetup(plain, Backend::Cpu)).particles().has("temperature"));
 }
+
+TEST_CASE("every field a module reads is another registered module's", "[unit][scene]") {
+    for (const ModuleSpec& reader : registeredModules())
+        for (const std::string& name : reader.reads) {
+            int writers = 0;
+            for (const ModuleSpec& m : registeredModules())
+                for (const FieldSpec& f : m.particleFields) writers += f.name == name && &m != &reader;
+            INFO(reader.name << " reads " << name);
+            CHECK(writers == 1);
+        }
+}
