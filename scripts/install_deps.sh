@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what mmsim needs to build and test on Debian 12, with apt, when it is missing.
 # Idempotent: packages already present are skipped. Needs root (or sudo). With --tools, also
-# the cache checkers (scripts/check_caches.py, scripts/paraview_render.py, render_frame.py).
+# the cache checkers (scripts/check_caches.py, scripts/paraview_render.py, render_frame.py);
+# python3-paraview is what provides pvpython on Debian 12.
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -9,7 +10,7 @@ packages=(
   libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2
   glmark2-data  # the Stanford bunny (models/bunny.obj), for mesh sources
 )
-[ "${1:-}" = "--tools" ] && packages+=(python3-h5py python3-openvdb python3-matplotlib paraview xvfb)
+[ "${1:-}" = "--tools" ] && packages+=(python3-h5py python3-openvdb python3-matplotlib paraview python3-paraview xvfb)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
