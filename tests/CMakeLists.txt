@@ -27,14 +27,16 @@ if(MMSIM_HAVE_CUDA)
   target_compile_options(mmsim_tests PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda>)
 endif()
 
-# One ctest entry per group, by Catch2 tag. [gpu] tests need a CUDA device: label gpu, so that
-# machines without one run `ctest -LE gpu` (scripts/test.sh chooses).
-foreach(group unit io validation)
-  add_test(NAME ${group} COMMAND mmsim_tests "[${group}]")
-  set_tests_properties(${group} PROPERTIES LABELS ${group})
+# One ctest entry per Catch2 test case, so that `ctest -j` spreads them over the cores. The
+# label is the test's first tag of gpu, validation, io, unit (each case gets one label and one
+# entry); [gpu] tests need a CUDA device, so machines without one run `ctest -LE gpu`
+# (scripts/test.sh chooses). Listing the cases runs the test binary after each build.
+include(Catch)
+set(excluded "")
+foreach(group gpu validation io unit)
+  catch_discover_tests(mmsim_tests TEST_SPEC "[${group}]${excluded}" PROPERTIES LABELS ${group})
+  string(APPEND excluded "~[${group}]")
 endforeach()
-add_test(NAME gpu_parity COMMAND mmsim_tests "[gpu]")
-set_tests_properties(gpu_parity PROPERTIES LABELS gpu)
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS io)
