@@ -154,11 +154,16 @@ float reduceMax(Backend b, const float* data, int n) {
 
 namespace detail {
 void cpuParallelFor(int n, const std::function<void(int, int)>& range) {
-    if (n < 2048) {
+    // Every i is independent (reductions are elsewhere), so any split gives the same bits. A
+    // 1000-particle solid's pair loops cost far more per item than a task does: split anything
+    // above a few grains, about four chunks a thread so that uneven neighbourhoods balance.
+    constexpr int minGrain = 16;
+    const int grain = std::max(minGrain, n / (4 * std::max(1, cpuThreadCount())));
+    if (n <= 2 * minGrain) {
         range(0, n);
         return;
     }
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 1024),
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, grain),
                       [&](const tbb::blocked_range<int>& r) { range(r.begin(), r.end()); });
 }
 }  // namespace detail
