@@ -1,5 +1,5 @@
 // The smoothing kernels on lattices (the SPlisHSPlasH KernelTests pattern): normalisation,
-// symmetry, positivity, compact support, and gradients that match finite differences and
+// second moment, positivity, compact support, and gradients that match finite differences and
 // reproduce the identity  sum_j V_j (x_j - x_i) (x) grad W_ij = I.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -39,7 +39,7 @@ TEST_CASE("cubic spline integrates to one", "[unit][kernel]") {
     CHECK(lattice == Approx(1.0).epsilon(0.01));
 }
 
-TEST_CASE("kernel values: symmetric, positive, compact, continuous", "[unit][kernel]") {
+TEST_CASE("kernel values: positive, compact, continuous, second moment", "[unit][kernel]") {
     const KernelParams k = makeKernelParams(1.0f);
     for (float r = 0.0f; r < 1.2f; r += 0.01f) {
         CHECK(cubicW(k, r) >= 0.0f);
@@ -58,9 +58,18 @@ TEST_CASE("kernel values: symmetric, positive, compact, continuous", "[unit][ker
         spiky += spikyW(k, float(r)) * 4.0 * kPi * r * r / steps;
     }
     CHECK(spiky == Approx(1.0).epsilon(1e-4));
+    // The cubic spline's width: int x^2 W dV = 0.3 h^2 = 0.075 H^2 per axis (Monaghan's M4;
+    // radially int 4 pi r^4 W dr = 0.225 H^2). A profile that still integrates to one but is
+    // wrongly shaped or scaled (h taken for H) fails it.
+    double second = 0.0;
+    for (int s = 0; s < steps; ++s) {
+        const double r = (s + 0.5) / steps;
+        second += cubicW(k, float(r)) * 4.0 * kPi * r * r * r * r / steps;
+    }
+    CHECK(second / 3.0 == Approx(0.075).epsilon(1e-4));
 }
 
-TEST_CASE("kernel gradients match finite differences and are antisymmetric", "[unit][kernel]") {
+TEST_CASE("kernel gradients match finite differences and point from i towards j", "[unit][kernel]") {
     const KernelParams k = makeKernelParams(0.5f);
     const Vec3 dirs[] = {{1, 0, 0}, {0.3f, -0.8f, 0.52f}, {-0.6f, 0.0f, 0.8f}};
     for (Vec3 d : dirs) {
@@ -68,10 +77,10 @@ TEST_CASE("kernel gradients match finite differences and are antisymmetric", "[u
         for (float r = 0.02f; r < 0.5f; r += 0.037f) {
             const Vec3 x = r * d;
             const Vec3 g = cubicGradW(k, x, r);
-            const Vec3 gm = cubicGradW(k, -x, r);
-            CHECK(g.x == Approx(-gm.x).margin(1e-6));
-            CHECK(g.y == Approx(-gm.y).margin(1e-6));
-            CHECK(g.z == Approx(-gm.z).margin(1e-6));
+            // grad_i W(x_i - x_j) points from i towards j: W falls with distance, so moving i
+            // away from j (along x) lowers it. (Both signs pass a check of antisymmetry.)
+            CHECK(dot(g, x) < 0.0f);
+            CHECK(dot(spikyGradW(k, x, r), x) < 0.0f);
             // Central difference of W along the direction (double precision reference).
             const float e = 1e-3f;
             const double fd = (double(cubicW(k, r + e)) - double(cubicW(k, r - e))) / (2.0 * e);
