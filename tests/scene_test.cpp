@@ -1,5 +1,7 @@
 // Strict scene parsing: every error names the key's JSON path, the value and what is allowed.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
 
 #include "io/scene.h"
 #include "io/scene_setup.h"
@@ -17,6 +19,21 @@ json minimalScene() {
       "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "material": "water"}],
       "boundaries": [{"shape": "box", "min": [0, 0, 0], "max": [0.2, 0.2, 0.1], "open": ["+y"]}]
     })");
+}
+
+/// c0 from its definition (model.md section 1), for a scene with gravity -9.81 y: 10 x the
+/// largest expected speed, which is the free fall from the highest particle to the lowest
+/// particle or wall particle, the fastest initial velocity, or 0.1 m/s; a solid's c0 is at
+/// least its bulk wave speed sqrt(K / rho0), K = E / (3 (1 - 2 nu)).
+double expectedSoundSpeed(const SimulationSetup& setup, const std::string& kind, double E = 0.0, double nu = 0.0) {
+    double top = -1e30, bottom = 1e30, fastest = 0.0;
+    for (const Vec3& p : setup.position) top = std::max(top, double(p.y)), bottom = std::min(bottom, double(p.y));
+    for (const Vec3& p : setup.boundaryPosition) bottom = std::min(bottom, double(p.y));
+    for (const Vec3& v : setup.velocity) fastest = std::max(fastest, double(length(v)));
+    const double expected = std::max({std::sqrt(2.0 * 9.81 * (top - bottom)), fastest, 0.1});
+    if (kind == "fluid") return 10.0 * expected;
+    const double K = E / (3.0 * (1.0 - 2.0 * nu));
+    return std::max(10.0 * expected, std::sqrt(K / setup.materials[0].restDensity));
 }
 
 std::string errorOf(const json& j) {
@@ -114,10 +131,26 @@ TEST_CASE("sampling: sources fill boxes on the lattice; containers wrap them", "
     CHECK(setup.position.size() == 1000u);  // 10^3 lattice points in a 0.1 m box at 0.01 m
     // Container 20 x 20 x 10 cells, open at +y, 3 layers: (26 x 23 x 16) minus the inside 20 x 20 x 10.
     CHECK(setup.boundaryPosition.size() == std::size_t(26 * 23 * 16 - 20 * 20 * 10));
-    // The speed of sound resolves to 10 x the free-fall speed over the scene's height.
-    CHECK(setup.materials[0].soundSpeed > 10.0f * std::sqrt(2.0f * 9.81f * 0.1f));
+    CHECK(setup.materials[0].soundSpeed == Approx(expectedSoundSpeed(setup, "fluid")).epsilon(1e-5));
     CHECK(setup.mass[0] == Approx(1000.0 * 1e-6).epsilon(1e-6));  // rho0 dx^3
     CHECK(setup.density[0] == Approx(1000.0));
+}
+
+TEST_CASE("the speed of sound of a solid is its bulk wave speed, or 10 x the expected speed", "[unit][scene]") {
+    // A stiff block: sqrt(K / rho0) = 29 m/s beats 10 x its free fall (15 m/s); a soft jelly's
+    // 2.9 m/s does not.
+    for (double E : {1e6, 1e4}) {
+        json j = minimalScene();
+        j["materials"]["water"] = {{"kind", "elastic"}, {"density", 1000}, {"youngs_modulus", E}, {"poisson_ratio", 0.3}};
+        const SimulationSetup setup = buildSetup(parseScene(j), Backend::Cpu);
+        INFO("E = " << E << " Pa: c0 = " << setup.materials[0].soundSpeed << " m/s");
+        CHECK(setup.materials[0].soundSpeed == Approx(expectedSoundSpeed(setup, "elastic", E, 0.3)).epsilon(1e-5));
+    }
+    // The fastest initial velocity counts when it beats the free fall.
+    json j = minimalScene();
+    j["sources"][0]["velocity"] = {0.0, -3.0, 4.0};
+    const SimulationSetup setup = buildSetup(parseScene(j), Backend::Cpu);
+    CHECK(setup.materials[0].soundSpeed == Approx(50.0).epsilon(1e-5));
 }
 
 TEST_CASE("a container boundary must be a box", "[unit][scene]") {
