@@ -1,6 +1,8 @@
 #pragma once
-// Helpers shared by the validation tests: load a scene from configs/, build it on a backend.
+// Helpers shared by the validation tests: load a scene from configs/, build it on a backend,
+// choose the CI-sized or the full-length case, log what was measured.
 #include <cstdlib>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -8,7 +10,26 @@
 #include "io/scene_setup.h"
 #include "solver/simulation.h"
 
+/// Logs a measured value both where Catch reports a failure (INFO) and on stdout, which ctest
+/// keeps for passing tests too (build/Testing/Temporary/LastTest.log).
+#define MMSIM_MEASURED(message) \
+    INFO(message);              \
+    std::cout << "measured: " << message << std::endl
+
 namespace mmsim::test {
+
+/// The validation cases run CI-sized unless MMSIM_FULL_VALIDATION=1 (scripts/test.sh --full):
+/// then at the full length that the README's validation table reports.
+inline bool fullValidation() {
+    const char* v = std::getenv("MMSIM_FULL_VALIDATION");
+    return v != nullptr && std::string(v) == "1";
+}
+
+/// `ci` in the default suite, `full` with MMSIM_FULL_VALIDATION=1.
+template <class T>
+T ciOrFull(T ci, T full) {
+    return fullValidation() ? full : ci;
+}
 
 /// configs/<name> of the source tree: $MMSIM_SOURCE_DIR when set (a test binary moved to another
 /// machine), else the tree it was built from.
