@@ -11,6 +11,7 @@
 #include "io/vdb_cache.h"
 #include "kernels/sph_kernel.h"
 #include "solver/field_sampler.h"
+#include "tests/validation_support.h"
 
 using namespace mmsim;
 namespace fs = std::filesystem;
@@ -107,11 +108,15 @@ TEST_CASE("density, concentration and velocity grids of a particle block", "[io]
         worstVelocity = std::max(worstVelocity, double((vel->tree().getValue(it.getCoord()) - openvdb::Vec3s(1, 2, 3)).length()));
     }
     const double totalMass = frame.count * 1000.0 * dx * dx * dx;
-    INFO("largest difference from the direct sum " << worst << " kg/m^3; integral " << integral << " kg of "
-                                                    << totalMass << " kg");
+    const double massError = (integral - totalMass) / totalMass;
+    MMSIM_MEASURED("largest difference from the direct sum " << worst << " kg/m^3; integral " << integral
+                                                             << " kg of " << totalMass << " kg (" << massError
+                                                             << " relative)");
     CHECK(worst < 1e-3 * 1000.0);  // float sums in another order
-    // The midpoint rule over voxels of the spacing integrates each kernel to within 0.1 %.
-    CHECK(std::fabs(integral - totalMass) / totalMass < 0.02);
+    // The midpoint rule over voxels of the spacing integrates each kernel to within 0.1 %
+    // (measured 0.03 % here); a topology dilated by one voxel instead of the kernel's reach of
+    // three loses 1.2 % of the mass.
+    CHECK(std::fabs(massError) < 1e-3);
     CHECK(worstConcentration < 1e-5);
     CHECK(worstVelocity < 1e-5);
     // Sparse: no voxel farther than H from every particle; a material's grid only where it is.
