@@ -4,11 +4,10 @@
 //
 // CI-sized: particle spacing 6 mm (17 particles across the radius, 13k particles) and E = 0.5
 // MPa instead of 5 MPa, which cuts the steps threefold; the deposit does not depend on E while
-// the elastic strain under the column's weight (0.4 %) stays small (at 8 mm, E = 5 and 0.5 MPa
-// give run-outs of 0.82 and 0.86). The run-out converges from below with resolution: 0.86 at
-// 12 particles per radius, 0.98 at 17, 1.12 at 25 (GPU, BENCHMARKS.md), against the law's 1.12.
-// The 15 % tolerance holds the 12 % resolution deficit at this size and the scatter of Lube's
-// data about the fit; a granular model without friction or return mapping spreads far beyond it.
+// the elastic strain under the column's weight (0.4 %) stays small. The run-out converges from
+// below with resolution (README): the 15 % tolerance holds the 11 % deficit at this size and the
+// scatter of Lube's data about the fit; a granular model without friction or return mapping
+// spreads far beyond it.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -31,11 +30,13 @@ TEST_CASE("granular column a = 0.9 runs out as Lube et al. 2004 within 15 %", "[
         std::nth_element(r.begin(), r.begin() + std::ptrdiff_t(0.995 * r.size()), r.end());
         return r[std::size_t(0.995 * r.size())];
     };
-    sim.advanceTo(0.8);  // at rest: the front stops moving by 0.5 s
+    // The front stops by 0.3 s (run-out 0.997 at 0.3, 0.4 and 0.5 s): CI-sized there; the full
+    // run goes on to rest at 0.8 s.
+    sim.advanceTo(test::ciOrFull(0.3, 0.8));
     const double runOut = (radius() - R0) / R0, law = 1.24 * a;
     double lowest = 1e30;
     for (const Vec3& p : test::positionsOf(sim)) lowest = std::min(lowest, double(p.y));
-    INFO("run-out " << runOut << ", Lube et al. 1.24 a = " << law << ", lowest particle " << lowest << " m");
+    MMSIM_MEASURED("run-out " << runOut << ", Lube et al. 1.24 a = " << law << ", lowest particle " << lowest << " m");
     CHECK(std::fabs(runOut - law) / law < 0.15);
     CHECK(lowest > 0.0);  // no grain through the floor
 }

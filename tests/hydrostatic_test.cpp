@@ -1,8 +1,8 @@
 // Hydrostatic tank: water 0.4 m deep at rest in a box, walls of extrapolated pressure. After
-// 0.3 s of settling, each interior particle's pressure averaged over the next 0.2 s (3.5
-// periods 4 H / c0 of the column's slowly damped acoustic mode, whose amplitude is about 2 % of
-// rho g H) must match rho0 g (H - y) within 2 % of rho0 g H; the water must be still, and the
-// free surface must stay where the fill put it.
+// 0.3 s of settling (CI-sized: 0.2 s), each interior particle's pressure averaged over the next
+// 0.2 s (CI-sized: 0.11 s), 3.5 (2) periods 4 H / c0 = 56 ms of the column's slowly damped
+// acoustic mode, whose amplitude is about 2 % of rho g H, must match rho0 g (H - y) within 2 %
+// of rho0 g H; the water must be still, and the free surface must stay where the fill put it.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -17,15 +17,16 @@ TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "
     const double rho0 = scene.materials.at(0).density, g = 9.81, dx = scene.simulation.particleSpacing;
     Simulation sim(buildSetup(scene, Backend::Cpu));
     sim.initialize();
-    sim.advanceTo(0.3);
+    const double settle = test::ciOrFull(0.2, 0.3), window = test::ciOrFull(0.11, 0.2);
+    sim.advanceTo(settle);
 
     // Time averages per particle (by id: the neighbour sort reorders particles every step).
     const int n = sim.particles().size();
     std::vector<Vec3> x(std::size_t(n), Vec3{0, 0, 0});
     std::vector<double> p(std::size_t(n), 0.0);
-    const int samples = 40;
+    const int samples = int(std::lround(window / 0.005));
     for (int s = 1; s <= samples; ++s) {
-        sim.advanceTo(0.3 + 0.2 * s / samples);
+        sim.advanceTo(settle + window * s / samples);
         const std::vector<Vec3> xs = test::positionsOf(sim);
         const std::vector<float> ps = sim.particles().downloadFloats(field::pressure);
         const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
@@ -50,7 +51,7 @@ TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "
         const double expected = rho0 * g * (H - (x[i].y - water.min[1]));
         worst = std::max(worst, std::fabs(p[i] - expected) / (rho0 * g * H));
     }
-    INFO("interior particles " << interior << ", worst pressure error " << worst << " of rho g H, fastest "
+    MMSIM_MEASURED("interior particles " << interior << ", worst pressure error " << worst << " of rho g H, fastest "
                                << fastest << " m/s, top particle at " << top << " m");
     REQUIRE(interior > 1000);
     CHECK(worst < 0.02);
