@@ -2,12 +2,10 @@
 // L = 10 h, clamped at one end (a block of held particles of the same material), set moving in
 // its first bending mode. Its period must match Euler-Bernoulli theory,
 //   omega_1 = (1.8751 / L)^2 sqrt(E I / (rho A)),  I / A = h^2 / 12,
-// within 5 %: shear and rotary inertia lower the true frequency of a beam this slender by
-// about 1 %, the clamp's compliance a little more; the rest is the method's error. Measured:
-// 3.9 % long at 8 particles across (the first half period, 0.1438 s against 0.1384 s). The
-// operators this takes, and what others gave, are tabled in rotating_cube_test.cpp. With Gray's
-// weighing of the artificial stress (f^4 for every pair, not f^4 - 1 for close ones only) the
-// same beam runs 6.0 % long, and 7.7 % at 6 particles across.
+// within 5 % at 8 particles across: shear and rotary inertia lower the true frequency of a beam
+// this slender by about 1 %, the clamp's compliance a little more; the rest is the method's
+// error, which falls as the spacing (README). CI-sized at 5 across, within 10 %: the method's
+// error there is 7 %, and the first-order fit ran 34 % long at 4 across and 17 % at 6.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -15,8 +13,8 @@
 
 using namespace mmsim;
 
-TEST_CASE("cantilever beam oscillates at its first-mode frequency within 5 %", "[validation][solid]") {
-    const int across = 8;
+TEST_CASE("cantilever beam oscillates at its first-mode frequency", "[validation][solid]") {
+    const int across = test::ciOrFull(5, 8);  // CI-sized: 1/7 of the particle-steps
     const double L = 0.2, h = 0.02, E = 2e6, nu = 0.3, rho = 1000.0, dx = h / across;
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "cantilever",
@@ -77,10 +75,10 @@ TEST_CASE("cantilever beam oscillates at its first-mode frequency within 5 %", "
         tPrev = t;
         yPrev = y;
     }
-    INFO("analytic period " << period << " s, measured " << measured << " s, tip amplitude " << peak
+    MMSIM_MEASURED(across << " across: analytic period " << period << " s, measured " << measured << " s, tip amplitude " << peak
                             << " m (V0 / omega = " << V0 / omega << " m), nu = " << nu);
     REQUIRE(measured > 0.0);
-    CHECK(std::fabs(measured - period) / period < 0.05);
+    CHECK(std::fabs(measured - period) / period < test::ciOrFull(0.10, 0.05));
     // It is a bending oscillation of the expected size, not a drift: the amplitude is within a
     // factor 1.5 of the linear theory's V0 / omega.
     CHECK(peak > V0 / omega / 1.5);

@@ -6,29 +6,9 @@
 // stress grows and the cube changes shape. Both runs are compared, so the test fails if the
 // rotation term is dropped or has the wrong sign.
 //
-// This test is what chose the solids' operators (kernels/solid_operators.h). The cantilever
-// (cantilever_test.cpp) must hold its first-mode period within 5 % with the same operators;
-// each variant measured against both (beam at 6 particles across unless said, L = 10 h):
-//
-//   variant                                           beam period     cube
-//   spiky gradient, Bonet-Lok correction refused      -4.1 %          torn: edges read spin as
-//     where near singular (12 % of the beam)                          strain; E = 40 kPa explodes
-//   gradient corrected everywhere (eigenvalues        +30 %           passes; the beam
-//     clamped at 0.25)                                                explodes at 8 across
-//   first-order fit, variational (force = adjoint)    +34, +17, +11 % corners 0.85 of their
-//                                                     at 4, 6, 8      radius, sqrt J2 +39 %
-//   quadratic fit, variational, ridge 1e-3            +7.6 %          explodes at CFL 0.4
-//   ... with the time step bound by the fit's         +7.7 %; +6.0 %  passes
-//       weights (solid_operators.h)                   at 8 across
-//   ... and the artificial stress only on pairs       +3.9 % at 8     passes: corners 0.39
-//       closer than the spacing (the present scheme)  across          spacings off, 2.2
-//                                                                     without the Jaumann term
-//
-// The first-order schemes read the bending field u_x = -kappa x y at a free surface from a
-// one-sided neighbourhood as if from inside it, and bend like a beam half a spacing thinner;
-// the quadratic fit is exact for it. At a corner the quadratic fit's weights are about eight
-// times an interior particle's, and the step that the sound speed alone allows is unstable
-// there: the time step follows the weights.
+// This test and the cantilever (cantilever_test.cpp) chose the solids' operators
+// (kernels/solid_operators.h); the variants measured against both are in the README's
+// validation section.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -52,6 +32,11 @@ struct CubeState {
 struct SpinRecord {
     CubeState afterFirstTurn, atEnd;
 };
+
+std::ostream& operator<<(std::ostream& out, const CubeState& s) {
+    return out << "corners shifted " << s.cornerShift << " dp, mean sqrt J2 " << s.meanJ2 << " Pa, max " << s.maxJ2
+               << " Pa";
+}
 
 SpinRecord spinCube(bool jaumann, double omega, int turns) {
     nlohmann::json j = nlohmann::json::parse(R"({
@@ -120,38 +105,38 @@ SpinRecord spinCube(bool jaumann, double omega, int turns) {
     };
     const double period = 2.0 * 3.14159265358979 / omega;
     SpinRecord record{};
-    sim.advanceTo(period);
-    record.afterFirstTurn = state();
-    sim.advanceTo(turns * period);
-    record.atEnd = state();
+    for (int turn = 1; turn <= turns; ++turn) {
+        sim.advanceTo(turn * period);
+        record.atEnd = state();
+        if (turn == 1) record.afterFirstTurn = record.atEnd;
+        std::cout << "measured: " << (jaumann ? "with" : "without") << " Jaumann, turn " << turn << ": " << record.atEnd
+                  << std::endl;
+    }
     return record;
 }
 
 }  // namespace
 
 TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Jaumann rate", "[validation][solid][rotating_cube]") {
-    // 10 particles a side, 2 turns a second for 6 turns. Centrifugal stress scale
+    // 10 particles a side, 2 turns a second for 6 turns (CI-sized: 3). Centrifugal stress scale
     // rho omega^2 a^2 = 1000 * (4 pi)^2 * 0.05^2 = 395 Pa, strain about 4 % (E = 10 kPa).
     const double omega = 4.0 * 3.14159265358979;
-    const int turns = 6;
+    const int turns = test::ciOrFull(3, 6);
     const SpinRecord with = spinCube(true, omega, turns), without = spinCube(false, omega, turns);
-    INFO("with Jaumann: corners shifted " << with.atEnd.cornerShift << " dp, mean sqrt J2 " << with.afterFirstTurn.meanJ2
-                                  << " -> " << with.atEnd.meanJ2 << " Pa, max " << with.atEnd.maxJ2
-                                  << " Pa; without: corners shifted " << without.atEnd.cornerShift << " dp, mean sqrt J2 "
-                                  << without.afterFirstTurn.meanJ2 << " -> " << without.atEnd.meanJ2 << " Pa, max "
-                                  << without.atEnd.maxJ2 << " Pa");
-    // Invariants kept: the mean sqrt J2 after six turns within 25 % of its value after the
-    // first (measured -15 %: it breathes with the cube's radial oscillation), and below the
-    // centrifugal scale. Without the rotation term it grows by a factor 3.6.
-    CHECK(std::fabs(with.atEnd.meanJ2 / with.afterFirstTurn.meanJ2 - 1.0) < 0.25);
+    MMSIM_MEASURED("after " << turns << " turns, with Jaumann: " << with.atEnd << " (" << with.afterFirstTurn.meanJ2
+                            << " Pa after the first); without: " << without.atEnd << " ("
+                            << without.afterFirstTurn.meanJ2 << " Pa after the first)");
+    // Invariants kept: the mean sqrt J2 stays near its value after the first turn (it breathes
+    // with the cube's radial oscillation, to -38 % after two turns, README), and below the
+    // centrifugal scale. Without the rotation term it grows, and faster with every turn.
+    CHECK(std::fabs(with.atEnd.meanJ2 / with.afterFirstTurn.meanJ2 - 1.0) < test::ciOrFull(0.4, 0.25));
     CHECK(with.atEnd.meanJ2 < 395.0);
     CHECK(without.atEnd.meanJ2 / without.afterFirstTurn.meanJ2 > 2.0);
     CHECK(with.atEnd.maxJ2 < 0.6 * without.atEnd.maxJ2);
     // Corners kept: within one particle spacing of where the cube's rigid motion puts them
-    // after six turns (measured 0.39 spacings, nearly all of it a radial drift inward of 4 %,
-    // which shrinks with the time step). Without the rotation term the cube changes shape: its
-    // corners end 2.2 spacings off.
+    // (their drift is nearly all radial, inward, and shrinks with the time step). Without the
+    // rotation term the cube changes shape: its corners move off, more with every turn.
     CHECK(with.atEnd.cornerShift < 1.0);
-    CHECK(without.atEnd.cornerShift > 1.0);
+    CHECK(without.atEnd.cornerShift > test::ciOrFull(0.5, 1.0));
     CHECK(without.atEnd.cornerShift > 2.0 * with.atEnd.cornerShift);
 }
