@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 #include <tuple>
@@ -222,5 +223,6 @@ TEST_CASE("the Stanford bunny fills its own volume", "[validation][mesh]") {
     const double filled = double(sampleShape(shape, dx).size()) * dx * dx * dx;
     const double expected = volume * shape.scale * shape.scale * shape.scale;
     INFO("filled " << filled << " m^3, mesh " << expected << " m^3");
+    std::cout << "measured: bunny filled " << filled << " m^3, mesh " << expected << " m^3" << std::endl;
     CHECK(std::fabs(filled / expected - 1.0) < 0.01);
 }

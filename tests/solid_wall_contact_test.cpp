@@ -4,11 +4,10 @@
 //    sigma_yy = -rho g (H - y): it shortens and its centre of mass sinks by rho g H^2 / (3 E),
 //    with E of the moduli the solver uses (the bulk modulus of its sound speed, which is set by
 //    the drop height, and G). Released at its unloaded shape it oscillates about that, so the
-//    sag is averaged over some ten periods of its first vertical mode (4 H / c, 28 ms). Before
-//    the walls took part in the fit, the walls' SPH push did not balance the fit's traction at
-//    the body's lower face, and the block settled 1.2 mm deep, eight times the elastic sag.
+//    sag is averaged over some ten periods of its first vertical mode (4 H / c, 28 ms; CI-sized:
+//    four).
 //  - Dropped on an edge from 0.15 m, a block must stay out of the floor: every particle's
-//    centre above it. It sank through the floor before (an edge 0.03 m deep in a 0.04 m floor).
+//    centre above it.
 //  - Sliding along the floor at 1 m/s, a block decelerates at mu g under Coulomb friction and
 //    keeps its speed on a frictionless floor: the wall does not shear it. Both sets of
 //    operators are held to it.
@@ -78,18 +77,20 @@ TEST_CASE("an elastic block at rest on the floor sags by its elastic shortening"
     sim.advanceTo(0.05);
     double sagSum = 0.0, lowest = 1e30;
     int samples = 0;
-    for (int k = 1; k <= 500; ++k) {  // every 0.5 ms to t = 0.3 s
+    // Every 0.5 ms to t = 0.3 s; CI-sized to 0.162 s, four periods.
+    const int sampled = test::ciOrFull(224, 500);
+    for (int k = 1; k <= sampled; ++k) {
         sim.advanceTo(0.05 + 0.0005 * k);
         sagSum += start - meanHeight(sim);
         lowest = std::min(lowest, lowestHeight(sim));
         ++samples;
     }
     const double sag = sagSum / samples;
-    INFO("mean sag " << sag * 1e3 << " mm against rho g H^2 / (3 E) = " << expectedSag * 1e3 << " mm (E = " << E
+    MMSIM_MEASURED("mean sag " << sag * 1e3 << " mm against rho g H^2 / (3 E) = " << expectedSag * 1e3 << " mm (E = " << E
                      << " Pa); lowest particle centre " << lowest / dx << " spacings above the floor");
-    // Within 10 % (measured 1.6 % high): the lowest layer's stress is read through the fit's
-    // mirror, which is first order across the contact; ten periods average the oscillation to
-    // a few per cent.
+    // Within 10 % (measured 1.6 % high; 2.7 % over the CI-sized four periods): the lowest
+    // layer's stress is read through the fit's mirror, which is first order across the contact;
+    // the periods average the oscillation to a few per cent.
     CHECK(sag == Approx(expectedSag).epsilon(0.10));
     // The lowest layer starts half a spacing above the floor and stays within a tenth of a
     // spacing of that (its own share of the sag is a hundredth).
@@ -108,15 +109,12 @@ TEST_CASE("an elastic block dropped on its edge stays out of the floor and bounc
         deepestCentre = std::min(deepestCentre, centre);
         rebound = std::max(rebound, centre - deepestCentre);
     }
-    INFO("lowest particle centre " << lowest / dx << " spacings above the floor; the centre of mass rose "
+    MMSIM_MEASURED("lowest particle centre " << lowest / dx << " spacings above the floor; the centre of mass rose "
                                    << rebound / dx << " spacings after the impact");
     // Its corner particle's centre stays above the floor's surface (measured 0.43 spacings):
     // a particle's centre in the wall is contact lost.
     CHECK(lowest > 0.25 * dx);
     // Elastic: it bounces (measured: the centre of mass rises 2.4 spacings after the impact).
-    // (While the walls joined the fit from the kernel's reach, the corner came no closer than
-    // 0.86 spacings and the block rose 3.9, or 5.2 once they let a leaving body go:
-    // kernels/solid_operators.h.)
     CHECK(rebound > dx);
 }
 
@@ -131,7 +129,7 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
             sim.initialize();
             sim.advanceTo(t);
             const double slowed = v0 - meanSpeedX(sim), expected = mu * g * t;
-            INFO(operators << ", mu = " << mu << ": slowed by " << slowed << " m/s in " << t << " s against mu g t = "
+            MMSIM_MEASURED(operators << ", mu = " << mu << ": slowed by " << slowed << " m/s in " << t << " s against mu g t = "
                            << expected);
             // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, the quadratic
             // fit within 10 % (measured -0.6 %; the normal force breathes with the block's vertical
