@@ -34,9 +34,12 @@ endif()
 include(Catch)
 set(excluded "")
 foreach(group gpu validation io unit)
-  catch_discover_tests(mmsim_tests TEST_SPEC "[${group}]${excluded}" PROPERTIES LABELS ${group})
+  catch_discover_tests(mmsim_tests TEST_SPEC "[${group}]${excluded}" TEST_LIST mmsim_tests_${group}
+                       PROPERTIES LABELS ${group})
   string(APPEND excluded "~[${group}]")
 endforeach()
+# The cli test costs about 70 s; the long validation cases get theirs in test_costs.cmake.
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/test_costs.cmake)
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
-set_tests_properties(cli PROPERTIES LABELS io)
+set_tests_properties(cli PROPERTIES LABELS io COST 70)
