@@ -108,7 +108,8 @@ SimulationConfig readSimulation(const json& j, json& out) {
     s.dtMin = r.number("dt_min", 1e-9, Range::positive());
     if (s.dtMin >= s.dtMax) sceneError("simulation.dt_min", "must be smaller than simulation.dt_max");
     s.deltaSph = r.number("delta_sph", 0.1, Range::closed(0.0, 1.0));
-    s.gravity = r.vec3("gravity", Vec3d{0.0, -9.81, 0.0});
+    // Beyond 1000 g no scene is meant (a mistyped exponent); the step would collapse with it.
+    s.gravity = r.vec3("gravity", Vec3d{0.0, -9.81, 0.0}, Range::closed(-1e4, 1e4));
     if (r.has("domain")) {
         json& d = out["domain"];
         ObjectReader dr(r.child("domain", json::value_t::object), "simulation.domain", d);
@@ -296,7 +297,8 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
     json document;
     try {
         document = json::parse(in, nullptr, true, /*ignore_comments=*/true);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // Syntax, and numbers no double can hold (1e400): an invalid scene, not a failure.
         throw Error(ErrorKind::InvalidScene, path + ": not valid JSON: " + e.what());
     }
     if (wedge >= 0) applyWedge(document, wedge);

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "io/scene.h"
 #include "io/scene_setup.h"
@@ -159,4 +161,26 @@ TEST_CASE("a container boundary must be a box", "[unit][scene]") {
     CHECK(errorOf(j).find("boundaries[0].mode: = \"container\" needs shape \"box\"") != std::string::npos);
     j["boundaries"][0]["mode"] = "solid";
     CHECK(parseScene(j).boundaries.at(0).mode == "solid");
+}
+
+TEST_CASE("numbers that cannot be meant are scene errors naming the key", "[unit][scene]") {
+    // A JSON number beyond any double is invalid JSON (exit 65), not an internal error.
+    const std::string path = "/tmp/mmsim_scene_test_overflow.json";
+    {
+        std::ofstream out(path);
+        out << R"({"name": "t", "simulation": {"particle_spacing": 1e400, "fps": 50, "frames": 2}})";
+    }
+    try {
+        loadScene(path, {});
+        FAIL("1e400 was read");
+    } catch (const Error& e) {
+        CHECK(e.kind() == ErrorKind::InvalidScene);
+        CHECK(std::string(e.what()).find("not valid JSON") != std::string::npos);
+    }
+    std::remove(path.c_str());
+    // Gravity of 1e30 m/s^2 is refused where it is read, not found as a non-finite acceleration.
+    json g = minimalScene();
+    g["simulation"]["gravity"] = {0.0, -1e30, 0.0};
+    CHECK(errorOf(g).find("simulation.gravity[1]: = -1e+30 is out of range: must be in [-10000, 10000]") !=
+          std::string::npos);
 }
