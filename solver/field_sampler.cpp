@@ -29,9 +29,8 @@ void FieldSampler::setParticles(const std::vector<uint32_t>& position, const std
                                 const std::vector<uint32_t>& material, const std::vector<uint32_t>& velocity,
                                 const std::vector<std::vector<uint32_t>>& averaged) {
     const int n = int(mass.size());
-    for (int k = averagedCount_; k < int(averaged.size()); ++k)
-        particles_.addField({averagedField(k), FieldType::Float32, 1, "", "field to average"});
-    averagedCount_ = std::max(averagedCount_, int(averaged.size()));
+    for (std::size_t k = 0; k < averaged.size(); ++k)
+        particles_.addField({averagedField(int(k)), FieldType::Float32, 1, "", "field to average"});
     particles_.resize(n);
     for (std::size_t k = 0; k < averaged.size(); ++k) particles_.uploadWords(averagedField(int(k)), averaged[k]);
     averaged_ = int(averaged.size());

@@ -37,8 +37,7 @@ private:
     ParticleStore particles_;
     Vec3 lower_{}, upper_{};
     bool hasVelocity_ = false;
-    int averagedCount_ = 0;  // averaged fields in the store
-    int averaged_ = 0;       // of them, set for this frame
+    int averaged_ = 0;  // fields to average set for this frame
 };
 
 }  // namespace mmsim

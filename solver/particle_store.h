@@ -74,12 +74,6 @@ public:
     /// Adds a field (idempotent for an identical spec).
     void addField(const FieldSpec& spec);
     bool has(const std::string& name) const { return fields_.count(name) != 0; }
-    /// Every field, in name order.
-    std::vector<std::string> fieldNames() const {
-        std::vector<std::string> names;
-        for (const auto& f : fields_) names.push_back(f.first);
-        return names;
-    }
     /// The fields that make the state (not scratch), in name order: what a checkpoint holds.
     std::vector<std::string> stateFieldNames() const {
         std::vector<std::string> names;
