@@ -197,7 +197,31 @@ void ObjectReader::read(const ParameterSpec& spec, ParameterValues& values) {
             values.setChoice(spec.key, spec.required ? choice(spec.key, spec.choices)
                                                      : choice(spec.key, spec.fallbackChoice, spec.choices));
             break;
+        case ParameterType::Fractions: fractions(spec, values); break;
     }
+}
+
+void ObjectReader::fractions(const ParameterSpec& spec, ParameterValues& values) {
+    if (!has(spec.key)) {
+        known(spec.key);
+        return;
+    }
+    const nlohmann::json& o = child(spec.key, nlohmann::json::value_t::object);
+    if (o.empty()) fail(spec.key, "must name at least one of " + joinQuoted(spec.choices));
+    double sum = 0.0;
+    nlohmann::json resolved = nlohmann::json::object();
+    for (auto it = o.begin(); it != o.end(); ++it) {
+        const std::string entry = spec.key + "." + it.key();
+        if (std::find(spec.choices.begin(), spec.choices.end(), it.key()) == spec.choices.end())
+            fail(entry, "is not allowed: must be one of " + joinQuoted(spec.choices));
+        const double v = checkedNumber(entry, it.value(), Range::closed(0.0, 1.0));
+        values.setNumber(entry, v);
+        resolved[it.key()] = v;
+        sum += v;
+    }
+    // Decimal fractions (1/3 as 0.333) are taken as given and normalised by the module.
+    if (std::fabs(sum - 1.0) > 1e-3) fail(spec.key, "sums to " + formatNumber(sum) + ": the fractions must sum to 1");
+    resolved_[spec.key] = resolved;
 }
 
 const nlohmann::json& ObjectReader::child(const std::string& key, nlohmann::json::value_t type) {

@@ -41,6 +41,9 @@ public:
 
     /// Reads a declared key into `values`: its type, default (or computed default) and range.
     void read(const ParameterSpec& spec, ParameterValues& values);
+    /// A fractions key: an object of names from spec.choices to numbers in [0, 1] that sum to 1,
+    /// stored as "key.name"; nothing where the key is absent.
+    void fractions(const ParameterSpec& spec, ParameterValues& values);
 
     /// The raw value of a nested object or array, marked as read; its reader is the caller's.
     const nlohmann::json& child(const std::string& key, nlohmann::json::value_t type);

@@ -82,12 +82,22 @@ std::vector<const ModuleSpec*> modulesOn(const json& document) {
     return on;
 }
 
-/// Reads the keys the modules that are on declare for this kind of object.
+/// Reads the keys the modules that are on declare for this kind of object; a fractions key's
+/// names are the scene's materials.
 void readModuleKeys(ObjectReader& r, const std::vector<const ModuleSpec*>& modules,
-                    std::vector<ParameterSpec> ModuleSpec::*keys, const std::string& kind, ParameterValues& values) {
+                    std::vector<ParameterSpec> ModuleSpec::*keys, const std::string& kind, ParameterValues& values,
+                    const std::vector<MaterialConfig>& materials = {}) {
     for (const ModuleSpec* m : modules)
-        for (const ParameterSpec& p : m->*keys)
-            if (p.appliesTo(kind)) r.read(p, values);
+        for (const ParameterSpec& p : m->*keys) {
+            if (!p.appliesTo(kind)) continue;
+            if (p.type != ParameterType::Fractions) {
+                r.read(p, values);
+                continue;
+            }
+            ParameterSpec named = p;
+            for (const MaterialConfig& material : materials) named.choices.push_back(material.name);
+            r.read(named, values);
+        }
 }
 
 MaterialConfig readMaterial(const std::string& name, const json& j, const std::string& path, json& out,
@@ -202,7 +212,7 @@ Scene parseScene(const json& document) {
         s.velocity = r.vec3("velocity", Vec3d{0.0, 0.0, 0.0});
         s.rotation = r.vec3("rotation", Vec3d{0.0, 0.0, 0.0});
         s.angularVelocity = r.vec3("angular_velocity", Vec3d{0.0, 0.0, 0.0});
-        readModuleKeys(r, modules, &ModuleSpec::sourceKeys, "", s.values);
+        readModuleKeys(r, modules, &ModuleSpec::sourceKeys, "", s.values, scene.materials);
         r.finish();
         scene.sources.push_back(s);
         out["sources"].push_back(item);

@@ -144,6 +144,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     for (const std::string& name : scene.modules) s.modules.push_back(&moduleSpec(name));
     for (const MaterialConfig& m : scene.materials) {
         s.materialKinds.push_back(m.kind);
+        s.materialNames.push_back(m.name);
         s.materialValues.push_back(m.values);
     }
     for (const SourceConfig& src : scene.sources) s.sourceValues.push_back(src.values);

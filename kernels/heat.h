@@ -6,7 +6,8 @@
 //   k_ij = 4 k_i k_j / (k_i + k_j),  V_j = m_j / rho_j.
 // Each pair's exchange m_i c_i dT_i = -m_j c_j dT_j is antisymmetric, so heat is conserved.
 // Walls take part as neighbours at their held temperature with their own conductivity; a wall
-// of conductivity 0 is insulated.
+// of conductivity 0 is insulated. With concentrations, k and c are each particle's mixtures (23).
+#include "kernels/mixture.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
 #include "kernels/walls.h"
@@ -29,6 +30,7 @@ struct HeatRateArgs {
     const uint32_t* material;
     const float* temperature;
     const HeatMaterial* materials;
+    MixtureView mixture;
     GridView grid;
     BoundaryView boundary;
     const float* wallTemperature;   // held temperature of each boundary particle, K
@@ -37,27 +39,33 @@ struct HeatRateArgs {
     float* temperatureRate;         // out: dT/dt, K/s
 };
 
+MM_INLINE float conductivityAt(uint32_t i, const HeatRateArgs& a) {
+    return mixedProperty(a.mixture, a.material, a.materials, i, [](const HeatMaterial& m) { return m.conductivity; });
+}
+
 MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
     const Vec3 xi = a.position[i];
     const float Ti = a.temperature[i];
-    const HeatMaterial mi = a.materials[a.material[i]];
+    const float ki = conductivityAt(uint32_t(i), a);
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H, eps2 = 0.01f * h * h;
     float flux = 0.0f;  // sum of V_j k_ij (T_i - T_j) x_ij . grad W_ij / (r^2 + eps^2), W/m^3
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;
-        const float kij = pairConductance(mi.conductivity, a.materials[a.material[j]].conductivity);
+        const float kij = pairConductance(ki, conductivityAt(j, a));
         const float Vj = a.mass[j] / a.density[j];
         flux += Vj * kij * (Ti - a.temperature[j]) * dot(xij, cubicGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
     });
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            const float kib = pairConductance(mi.conductivity, a.wallConductivity[b]);
+            const float kib = pairConductance(ki, a.wallConductivity[b]);
             flux += a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
                     dot(xib, cubicGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
         });
-    a.temperatureRate[i] = flux / (a.density[i] * mi.heatCapacity);
+    const float ci =
+        mixedProperty(a.mixture, a.material, a.materials, uint32_t(i), [](const HeatMaterial& m) { return m.heatCapacity; });
+    a.temperatureRate[i] = flux / (a.density[i] * ci);
 }
 
 }  // namespace mmsim

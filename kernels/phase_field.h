@@ -19,7 +19,13 @@
 // bulk term (one particle's 2 x 2 linear system, exact), and the clamp of eta to [0, 1] (the
 // post-correction of (21)) is followed by T from the eta actually taken, so that the enthalpy
 // sum m (c T - (Z / rho) eta) is conserved exactly whatever the step.
+//
+// A mixture (23) follows (25) with its concentrations: sum_m c_m Z_m (T - T_m) / T_m is
+// Z (T - T_mix) / T_mix with Z = sum c_m Z_m and Z / T_mix = sum c_m Z_m / T_m; its latent
+// heat per mass and heat capacity are the concentration-weighted ones.
 #include <cstdint>
+
+#include "kernels/mixture.h"
 
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
@@ -42,6 +48,8 @@ struct PhaseMaterial {
     float gradientEnergy;        // xi^2, J/m
     int irreversible;            // 1: eta moves only towards the phase stable above T_m (egg protein
                                  // does not uncook)
+    float specificLatentHeat;    // Z / rho, J/kg (signed like Z), for mixtures
+    float heatCapacity;          // c, J/(kg K), of every material, for mixtures
 };
 
 /// dq/d eta.
@@ -79,15 +87,41 @@ MM_INLINE void computePhaseLaplacian(int i, const PhaseRateArgs& a) {
     a.laplacian[i] = lap;
 }
 
+/// The phase constants of particle i: its material's, or with concentrations the mixture of
+/// every material's latent heat, transition and heat capacity (23, 25), the rest its material's.
+MM_INLINE PhaseMaterial phaseMaterialAt(uint32_t i, const uint32_t* material, const PhaseMaterial* materials,
+                                        const MixtureView& mix) {
+    PhaseMaterial m = materials[material[i]];
+    if (!mix.concentration || !m.evolves) return m;
+    const float* c = mix.concentration + i * uint32_t(mix.count);
+    float Z = 0.0f, drive = 0.0f, latent = 0.0f, capacity = 0.0f, mobility = 0.0f, xi2 = 0.0f;
+    for (int k = 0; k < mix.count; ++k) {
+        const PhaseMaterial& mk = materials[k];
+        Z += c[k] * mk.latentHeat;
+        if (mk.latentHeat != 0.0f) drive += c[k] * mk.latentHeat / mk.transitionTemperature;
+        latent += c[k] * mk.specificLatentHeat;
+        capacity += c[k] * mk.heatCapacity;
+        mobility += c[k] * mk.mobility;
+        xi2 += c[k] * mk.gradientEnergy;
+    }
+    m.latentHeat = Z;
+    // Without latent heat the bulk term is 0 whatever T_m; keep the material's.
+    if (drive != 0.0f) m.transitionTemperature = Z / drive;
+    m.latentOverCapacity = latent / capacity;
+    m.mobility = mobility;
+    m.gradientEnergy = xi2;
+    return m;
+}
+
 /// One step of (20) and the latent part of (22) for particle i, after conduction has taken the
 /// temperature to T*. With b = dt L xi^2 lap eta and s = dt L Z q'(eta) / T_m:
 ///   eta' = eta + b - s (T' - T_m),   T' = T* + (Z / C_H) (eta' - eta),
 /// solved for T', then eta' clamped to [0, 1] (and, for an irreversible change, to the side of
 /// eta towards the phase stable above T_m: up where Z < 0, down where Z > 0) and T' taken from
 /// the clamped eta'.
-MM_INLINE void updatePhase(int i, const uint32_t* material, const PhaseMaterial* materials, const float* laplacian,
-                           float* solidFraction, float* temperature, float dt) {
-    const PhaseMaterial m = materials[material[i]];
+MM_INLINE void updatePhase(int i, const uint32_t* material, const PhaseMaterial* materials, const MixtureView& mix,
+                           const float* laplacian, float* solidFraction, float* temperature, float dt) {
+    const PhaseMaterial m = phaseMaterialAt(uint32_t(i), material, materials, mix);
     if (!m.evolves) return;
     const float eta = solidFraction[i];
     const float T = temperature[i];

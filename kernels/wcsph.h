@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "kernels/mixture.h"
 #include "kernels/walls.h"
 #include "kernels/neighbour_grid.h"
 #include "kernels/sph_kernel.h"
@@ -33,6 +34,25 @@ struct WcsphMaterial {
     int changesPhase;           // 1: a solid that melts or sets (phase_change): its liquid share
                                 // 1 - eta takes the viscosity and none of the tension
 };
+
+/// Particle i's constants: its material's, or with concentrations (23) the mixtures of rest
+/// density, Tait stiffness, sound speed and viscosities, the rest its material's.
+MM_INLINE WcsphMaterial wcsphMaterialAt(uint32_t i, const uint32_t* material, const WcsphMaterial* materials,
+                                        const MixtureView& mix) {
+    WcsphMaterial m = materials[material[i]];
+    if (!mix.concentration) return m;
+    const float* c = mix.concentration + i * uint32_t(mix.count);
+    m.restDensity = m.taitStiffness = m.soundSpeed = m.artificialViscosity = m.kinematicViscosity = 0.0f;
+    for (int k = 0; k < mix.count; ++k) {
+        const WcsphMaterial& mk = materials[k];
+        m.restDensity += c[k] * mk.restDensity;
+        m.taitStiffness += c[k] * mk.taitStiffness;
+        m.soundSpeed += c[k] * mk.soundSpeed;
+        m.artificialViscosity += c[k] * mk.artificialViscosity;
+        m.kinematicViscosity += c[k] * mk.kinematicViscosity;
+    }
+    return m;
+}
 
 /// Tait equation (Becker & Teschner 2007): p = B ((rho / rho0)^gamma - 1), gamma = 7 for
 /// liquids. Solids take gamma = 1, p = rho0 c0^2 (rho / rho0 - 1), the linear equation of state
@@ -88,6 +108,7 @@ struct DensityRateArgs {
     const float* density;
     const uint32_t* material;
     const WcsphMaterial* materials;
+    MixtureView mixture;
     GridView grid;
     BoundaryView boundary;
     KernelParams kernel;
@@ -118,7 +139,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
-    const WcsphMaterial mi = a.materials[a.material[i]];
+    const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, a.mixture);
     const float ratioi = rhoi / mi.restDensity;
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
@@ -131,7 +152,8 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const float Vj = a.mass[j] / rhoj;
         const bool samePair = a.material[j] == a.material[i];
         if (!(samePair && mi.quadraticFitPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
-        const float ratioj = rhoj / a.materials[a.material[j]].restDensity;
+        const float ratioj =
+            rhoj / mixedProperty(a.mixture, a.material, a.materials, j, [](const WcsphMaterial& m) { return m.restDensity; });
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
         if (samePair)
@@ -158,8 +180,8 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
 /// state meets no pressure until it is deep inside the wall.
 MM_INLINE void updateDensityPressure(int i, float* density, const float* rate, float* pressure,
                                      const uint32_t* material, const WcsphMaterial* materials,
-                                     const float* solidFraction, float dt) {
-    const WcsphMaterial m = materials[material[i]];
+                                     const MixtureView& mix, const float* solidFraction, float dt) {
+    const WcsphMaterial m = wcsphMaterialAt(uint32_t(i), material, materials, mix);
     float rho = density[i] + dt * rate[i];
     const float floor = densityFloorOf(m, solidFraction, uint32_t(i));
     if (rho < floor) rho = floor;
@@ -175,6 +197,7 @@ struct ForceArgs {
     const float* pressure;
     const uint32_t* material;
     const WcsphMaterial* materials;
+    MixtureView mixture;
     const float* solidFraction;  // eta of the phase field; null without phase change
     GridView grid;
     BoundaryView boundary;
@@ -209,7 +232,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
     const float pi = a.pressure[i];
-    const WcsphMaterial mi = a.materials[a.material[i]];
+    const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, a.mixture);
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
     const float pri = pi / (rhoi * rhoi);
@@ -220,7 +243,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         if (r2 == 0.0f) return;  // self
         const float r = sqrtf(r2);
         const Vec3 grad = cubicGradW(a.kernel, xij, r);
-        const WcsphMaterial mj = a.materials[a.material[j]];
+        const WcsphMaterial mj = wcsphMaterialAt(j, a.material, a.materials, a.mixture);
         const float rhoj = a.density[j];
         const Vec3 vij = vi - a.velocity[j];
         const float alpha = 0.5f * (mi.artificialViscosity + mj.artificialViscosity);
@@ -269,6 +292,7 @@ struct WallPressureArgs {
     const float* pressure;
     const uint32_t* material;
     const WcsphMaterial* materials;
+    MixtureView mixture;
     GridView grid;  // of the simulated particles
     KernelParams kernel;
     Vec3 gravity;
@@ -287,7 +311,7 @@ MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
     Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
         const float w = cubicW(a.kernel, sqrtf(r2));
-        const WcsphMaterial m = a.materials[a.material[f]];
+        const WcsphMaterial m = wcsphMaterialAt(f, a.material, a.materials, a.mixture);
         sumW += w;
         sumP += a.pressure[f] * w;
         sumB += m.taitStiffness * w;

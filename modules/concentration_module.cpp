@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 
 #include "modules/heat_module.h"
 #include "solver/errors.h"
@@ -64,6 +65,16 @@ float ConcentrationModule::maxDiffusionStep(const StepContext& ctx) const {
         ctx.kernel, maxDiffusivity_ + maxMobility_ * (0.5f * maxMixingEnergy_ + 10.0f * maxGradientEnergy_ / (h * h)));
 }
 
+bool carriesConcentrations(const SimulationSetup& s) {
+    const bool mobile = std::any_of(s.materialValues.begin(), s.materialValues.end(),
+                                    [](const ParameterValues& v) {
+                                        return v.has("concentration_mobility") && v.number("concentration_mobility") > 0.0;
+                                    });
+    const bool mixedAtStart = std::any_of(s.sourceValues.begin(), s.sourceValues.end(),
+                                          [](const ParameterValues& v) { return !v.fractions("concentration").empty(); });
+    return mobile || mixedAtStart;
+}
+
 ModuleSpec concentrationModuleSpec() {
     ModuleSpec m;
     m.name = "concentration";
@@ -86,17 +97,35 @@ ModuleSpec concentrationModuleSpec() {
                             "mass fraction of each material (columns: material_names); each row sums to 1 (paper eq. 21)",
                             FieldExport::Always};
     concentration.perMaterial = true;
+    m.sourceKeys = {fractionsKey("concentration", "pure: 1 of the source's material",
+                                 "initial mass fractions of its particles, by material name, e.g. {\"water\": 0.7, "
+                                 "\"sugar\": 0.3}; the particles' density, viscosity, heat capacity, latent heat, "
+                                 "conductivity and transition temperature are the mixtures (23), and their mass is the "
+                                 "mixture's density times their volume")};
     m.particleFields = {concentration};
     m.reads = {field::temperature};
-    m.needed = [](const SimulationSetup& s) {
-        return std::any_of(s.materialValues.begin(), s.materialValues.end(),
-                           [](const ParameterValues& v) { return v.number("concentration_mobility") > 0.0; });
-    };
+    m.needed = [](const SimulationSetup& s) { return carriesConcentrations(s); };
     m.initializeFields = [](const SimulationSetup& s, ParticleStore& p) {
-        const std::size_t M = s.materialValues.size();
-        std::vector<float> c(s.position.size() * M, 0.0f);
-        for (std::size_t i = 0; i < s.position.size(); ++i) c[i * M + s.material[i]] = 1.0f;
+        const std::size_t M = s.materialValues.size(), n = s.position.size();
+        const std::vector<std::string>& names = s.materialNames;
+        std::vector<float> c(n * M, 0.0f), mass = p.downloadFloats(field::mass), density = p.downloadFloats(field::density);
+        for (std::size_t i = 0; i < n; ++i) {
+            float* ci = &c[i * M];
+            const std::map<std::string, double> given = s.sourceValues[s.sourceOf[i]].fractions("concentration");
+            if (given.empty()) ci[s.material[i]] = 1.0f;
+            float sum = 0.0f, rho = 0.0f;
+            for (const auto& [name, value] : given)
+                ci[std::find(names.begin(), names.end(), name) - names.begin()] = float(value);
+            for (std::size_t k = 0; k < M; ++k) sum += ci[k];
+            for (std::size_t k = 0; k < M; ++k) rho += (ci[k] /= sum) * s.materials[k].restDensity;
+            // The sampled mass and density are the own material's; a mixture's are rho_mix / rho0 of them.
+            const float scale = rho / s.materials[s.material[i]].restDensity;
+            mass[i] *= scale;
+            density[i] *= scale;
+        }
         p.uploadFloats(field::concentration, c);
+        p.uploadFloats(field::mass, mass);
+        p.uploadFloats(field::density, density);
     };
     m.create = [](const SimulationSetup& s) {
         if (s.materialValues.size() > std::size_t(kMaxConcentrations))

@@ -2,7 +2,8 @@
 // Concentrations (kernels/cahn_hilliard.h): the mass fractions of the scene's materials in
 // every particle, exchanged between particles by the Cahn-Hilliard equations (18, 19) and
 // kept on the simplex by the post-correction of (21). On in scenes that give a concentration
-// key; each particle starts pure in its own material. Runs in the diffusion substeps.
+// key; each particle starts pure in its own material unless its source gives its concentrations.
+// Runs in the diffusion substeps.
 #include <vector>
 
 #include "kernels/cahn_hilliard.h"
@@ -10,9 +11,9 @@
 
 namespace mmsim {
 
-namespace field {
-inline const char* const concentration = "concentration";
-}
+/// Whether a scene's particles carry concentrations: a material that exchanges them, or a source
+/// that starts as a mixture.
+bool carriesConcentrations(const SimulationSetup& s);
 
 class ConcentrationModule : public Module {
 public:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "modules/concentration_module.h"
 #include "solver/launch.h"
 #include "solver/simulation.h"
 
@@ -25,6 +26,7 @@ void HeatModule::diffuse(StepContext& ctx, float dt) {
                    p.get<uint32_t>(field::material),
                    p.get<float>(field::temperature),
                    materials_.data(),
+                   mixtureIn(p),
                    ctx.grid,
                    ctx.boundary,
                    anyWalls ? walls.get<float>(boundary_field::temperature) : nullptr,
@@ -67,6 +69,7 @@ ModuleSpec heatModuleSpec() {
     wallConductivity.initialKey = "conductivity";
     m.boundaryFields = {wallTemperature, wallConductivity};
     m.grids = {{"temperature", field::temperature, "K", true}};
+    m.reads = {field::concentration};
     m.create = [](const SimulationSetup& s) {
         std::vector<HeatMaterial> materials;
         float wallConductivity = 0.0f, partners = 0.0f, maxDiffusivity = 0.0f;
@@ -79,11 +82,17 @@ ModuleSpec heatModuleSpec() {
             partners = std::max(partners, h.conductivity);
         }
         // A pair conducts with the harmonic mean 2 k_i k_j / (k_i + k_j), which grows with k_j:
-        // each material's fastest pair is with the best conductor it can touch.
+        // each material's fastest pair is with the best conductor it can touch. A mixture (23)
+        // conducts no better than its best conductor and stores no less than its least capacity.
+        const bool mixtures = carriesConcentrations(s);
+        float leastCapacity = std::numeric_limits<float>::infinity();
+        for (std::size_t k = 0; k < materials.size(); ++k)
+            leastCapacity = std::min(leastCapacity, s.materials[k].restDensity * materials[k].heatCapacity);
         for (std::size_t k = 0; k < materials.size(); ++k) {
-            const float ki = materials[k].conductivity, kj = std::max(partners, wallConductivity);
+            const float ki = mixtures ? partners : materials[k].conductivity, kj = std::max(partners, wallConductivity);
             const float pair = ki + kj > 0.0f ? 2.0f * ki * kj / (ki + kj) : 0.0f;
-            maxDiffusivity = std::max(maxDiffusivity, pair / (s.materials[k].restDensity * materials[k].heatCapacity));
+            const float capacity = mixtures ? leastCapacity : s.materials[k].restDensity * materials[k].heatCapacity;
+            maxDiffusivity = std::max(maxDiffusivity, pair / capacity);
         }
         return std::make_unique<HeatModule>(s.backend, materials, maxDiffusivity);
     };

@@ -13,8 +13,14 @@ namespace mmsim {
 PhaseChangeModule::PhaseChangeModule(Backend backend, const std::vector<PhaseMaterial>& materials)
     : materials_(backend, 0), laplacian_(backend, 0) {
     materials_.upload(materials);
+    // A mixture's L_AC and xi^2 (23) are at most the largest of each.
+    float mobility = 0.0f, xi2 = 0.0f;
     for (const PhaseMaterial& m : materials)
-        if (m.evolves) maxDiffusivity_ = std::max(maxDiffusivity_, m.mobility * m.gradientEnergy);
+        if (m.evolves) {
+            mobility = std::max(mobility, m.mobility);
+            xi2 = std::max(xi2, m.gradientEnergy);
+        }
+    maxDiffusivity_ = mobility * xi2;
 }
 
 void PhaseChangeModule::diffuse(StepContext& ctx, float dt) {
@@ -28,10 +34,11 @@ void PhaseChangeModule::diffuse(StepContext& ctx, float dt) {
     const uint32_t* material = a.material;
     const PhaseMaterial* materials = a.materials;
     const float* laplacian = a.laplacian;
+    const MixtureView mix = mixtureIn(p);
     float* solidFraction = p.get<float>(field::phase);
     float* temperature = p.get<float>(field::temperature);
     parallelFor(ctx.backend, "phase_update", n, MM_DEVICE_LAMBDA(int i) {
-        updatePhase(i, material, materials, laplacian, solidFraction, temperature, dt);
+        updatePhase(i, material, materials, mix, laplacian, solidFraction, temperature, dt);
     });
 }
 
@@ -101,7 +108,7 @@ ModuleSpec phaseChangeModuleSpec() {
     FieldSpec phase{field::phase, FieldType::Float32, 1, "1",
                     "solid fraction eta (paper eq. 20): 1 solid, 0 liquid", FieldExport::Always};
     m.particleFields = {phase};
-    m.reads = {field::temperature};
+    m.reads = {field::temperature, field::concentration};
     m.grids = {{"phase_solid", field::phase, "1", true}};
     m.initializeFields = [](const SimulationSetup& s, ParticleStore& p) {
         std::vector<float> eta(s.position.size());
@@ -119,6 +126,7 @@ ModuleSpec phaseChangeModuleSpec() {
         for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
             const ParameterValues& v = s.materialValues[k];
             PhaseMaterial pm{};
+            pm.heatCapacity = float(v.number("heat_capacity"));
             if (changesPhase(s.materialKinds[k], v)) {
                 const double sign = v.choice("phase_change") == "sets" ? -1.0 : 1.0;
                 const double xi = v.number("interface_energy");
@@ -128,6 +136,7 @@ ModuleSpec phaseChangeModuleSpec() {
                 pm.transitionTemperature = float(v.number("transition_temperature"));
                 pm.latentHeat = float(sign * v.number("latent_heat") * v.number("density"));
                 pm.latentOverCapacity = float(sign * v.number("latent_heat") / v.number("heat_capacity"));
+                pm.specificLatentHeat = float(sign * v.number("latent_heat"));
                 pm.mobility = float(v.number("phase_mobility"));
                 pm.gradientEnergy = float(xi * xi);
                 pm.irreversible = v.flag("irreversible") ? 1 : 0;

@@ -19,7 +19,7 @@ void WcsphModule::computeState(StepContext& ctx) {
     if (newRate_.size() < std::size_t(n)) newRate_.resize(std::size_t(p.capacity()));
     DensityRateArgs rate{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                          p.get<float>(field::density), p.get<uint32_t>(field::material), materials_.data(),
-                         ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
+                         mixtureIn(p), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
                          p.find<Mat3>(field::solidVelocityGradient),
                          newRate_.data()};
     parallelFor(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
@@ -30,13 +30,14 @@ void WcsphModule::computeState(StepContext& ctx) {
     const uint32_t* material = rate.material;
     const WcsphMaterial* materials = materials_.data();
     const float* solidFraction = p.find<float>(field::phase);
+    const MixtureView mixture = rate.mixture;
     const float dt = ctx.dt;
     parallelFor(ctx.backend, "wcsph_density_update", n, MM_DEVICE_LAMBDA(int i) {
-        updateDensityPressure(i, density, newRate, pressure, material, materials, solidFraction, dt);
+        updateDensityPressure(i, density, newRate, pressure, material, materials, mixture, solidFraction, dt);
     });
 
     WallPressureArgs wall{ctx.boundary, rate.position, density, pressure, material,
-                          materials, ctx.grid, ctx.kernel, ctx.gravity};
+                          materials, mixture, ctx.grid, ctx.kernel, ctx.gravity};
     parallelFor(ctx.backend, "wcsph_wall_pressure", ctx.boundary.count,
                 MM_DEVICE_LAMBDA(int b) { extrapolateWallPressure(b, wall); });
 }
@@ -45,7 +46,7 @@ void WcsphModule::addForces(StepContext& ctx) {
     ParticleStore& p = ctx.particles;
     ForceArgs args{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                    p.get<float>(field::density), p.get<float>(field::pressure), p.get<uint32_t>(field::material),
-                   materials_.data(), p.find<float>(field::phase), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.dt,
+                   materials_.data(), mixtureIn(p), p.find<float>(field::phase), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.dt,
                    p.get<Vec3>(field::acceleration)};
     parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration(i, args); });
 }
@@ -97,7 +98,8 @@ ModuleSpec wcsphModuleSpec() {
                         {boundary_field::pressure, FieldType::Float32, 1, "Pa", "pressure extrapolated from the fluid"},
                         densityRatio};
     m.reads = {field::solidVelocityGradient,  // the continuity of quadratic-fit solids
-               field::phase};                 // the phase blend of tension and viscosity
+               field::phase,                  // the phase blend of tension and viscosity
+               field::concentration};         // mixture densities and viscosities (23)
     m.create = [](const SimulationSetup& s) { return std::make_unique<WcsphModule>(s.backend, s.materials); };
     return m;
 }

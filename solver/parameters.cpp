@@ -33,6 +33,14 @@ double ParameterValues::number(const std::string& key) const {
     return it->second;
 }
 
+std::map<std::string, double> ParameterValues::fractions(const std::string& key) const {
+    std::map<std::string, double> out;
+    const std::string prefix = key + ".";
+    for (auto it = numbers_.lower_bound(prefix); it != numbers_.end() && it->first.compare(0, prefix.size(), prefix) == 0; ++it)
+        out[it->first.substr(prefix.size())] = it->second;
+    return out;
+}
+
 const std::string& ParameterValues::choice(const std::string& key) const {
     const auto it = strings_.find(key);
     if (it == strings_.end()) throw std::logic_error("scene parameter '" + key + "' was not read");
@@ -52,12 +60,14 @@ std::string ParameterSpec::describeDefault() const {
     switch (type) {
         case ParameterType::Boolean: return fallback != 0.0 ? "true" : "false";
         case ParameterType::Choice: return "`" + fallbackChoice + "`";
+        case ParameterType::Fractions: return fallbackChoice;
         default: return formatNumber(fallback);
     }
 }
 
 std::string ParameterSpec::describeAllowed() const {
     if (type == ParameterType::Boolean) return "true or false";
+    if (type == ParameterType::Fractions) return "{material: fraction}, each in [0, 1], summing to 1";
     if (type == ParameterType::Choice) {
         std::string s;
         for (const std::string& c : choices) s += (s.empty() ? "`" : ", `") + c + "`";
@@ -97,6 +107,15 @@ ParameterSpec choiceKey(std::string key, std::string fallback, std::vector<std::
     s.type = ParameterType::Choice;
     s.fallbackChoice = std::move(fallback);
     s.choices = std::move(choices);
+    s.meaning = std::move(meaning);
+    return s;
+}
+
+ParameterSpec fractionsKey(std::string key, std::string fallbackText, std::string meaning) {
+    ParameterSpec s;
+    s.key = std::move(key);
+    s.type = ParameterType::Fractions;
+    s.fallbackChoice = std::move(fallbackText);
     s.meaning = std::move(meaning);
     return s;
 }

@@ -27,7 +27,8 @@ struct Range {
 };
 
 /// The values one scene object (a material, a source, a boundary) resolved to, by key. Numbers,
-/// integers and booleans (0 or 1) are numbers; choices are strings.
+/// integers and booleans (0 or 1) are numbers; choices are strings; a fractions key's entries are
+/// numbers under "key.name".
 class ParameterValues {
 public:
     bool has(const std::string& key) const { return numbers_.count(key) || strings_.count(key); }
@@ -36,13 +37,17 @@ public:
     const std::string& choice(const std::string& key) const;
     void setNumber(const std::string& key, double v) { numbers_[key] = v; }
     void setChoice(const std::string& key, const std::string& v) { strings_[key] = v; }
+    /// The entries of a fractions key, by name; empty where it was not given.
+    std::map<std::string, double> fractions(const std::string& key) const;
 
 private:
     std::map<std::string, double> numbers_;
     std::map<std::string, std::string> strings_;
 };
 
-enum class ParameterType { Number, Integer, Boolean, Choice };
+/// Fractions: an object of the scene's material names to numbers in [0, 1] that sum to 1
+/// (a source's concentrations); optional, with no default.
+enum class ParameterType { Number, Integer, Boolean, Choice, Fractions };
 
 struct ParameterSpec {
     std::string key;
@@ -72,6 +77,7 @@ ParameterSpec numberKey(std::string key, std::string unit, double fallback, Rang
 ParameterSpec requiredNumberKey(std::string key, std::string unit, Range range, std::string meaning);
 ParameterSpec booleanKey(std::string key, bool fallback, std::string meaning);
 ParameterSpec choiceKey(std::string key, std::string fallback, std::vector<std::string> choices, std::string meaning);
+ParameterSpec fractionsKey(std::string key, std::string fallbackText, std::string meaning);
 /// The same declaration, limited to some material kinds.
 ParameterSpec forKinds(ParameterSpec spec, std::vector<std::string> kinds);
 

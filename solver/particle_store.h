@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "kernels/mixture.h"
 #include "kernels/vec3.h"
 #include "solver/device_buffer.h"
 
@@ -50,6 +51,8 @@ inline const char* const material = "material";
 // Fields that couple modules: written by one, read by another (by name, where the scene has it).
 inline const char* const solidVelocityGradient = "solid_velocity_gradient";  // Mat3, solid_stress -> wcsph
 inline const char* const phase = "phase";  // solid fraction eta, phase_change -> solid_stress, wcsph
+// M per particle, concentration -> wcsph, heat, phase_change and the step's compression check (23)
+inline const char* const concentration = "concentration";
 }  // namespace field
 
 /// Names of the boundary particles' fields the walls' kernels read (kernels/walls.h BoundaryView).
@@ -136,5 +139,12 @@ private:
     std::map<std::string, Field> fields_;
     DeviceArray<uint32_t> scratch_;  // gather target, swapped with each field in turn
 };
+
+/// The concentrations for kernels that mix material constants (23); empty (every particle
+/// pure) where the scene carries none.
+inline MixtureView mixtureIn(ParticleStore& p) {
+    if (!p.has(field::concentration)) return {};
+    return {p.getFloats(field::concentration), p.spec(field::concentration).components};
+}
 
 }  // namespace mmsim

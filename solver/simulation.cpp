@@ -174,12 +174,14 @@ float Simulation::chooseTimeStep() {
     const float* rho = particles_.get<float>(field::density);
     const uint32_t* material = particles_.get<uint32_t>(field::material);
     const float* rho0 = restDensity_.data();
+    const MixtureView mix = mixtureIn(particles_);
     float* speed = speed_.data();
     float* accel = accel_.data();
     float* compression = compression_.data();
     parallelFor(backend_, "timestep_norms", n, MM_DEVICE_LAMBDA(int i) {
         // Non-finite values become +inf so that the max reduction cannot drop them.
-        const float s = length(v[i]), g = length(a[i]), e = rho[i] / rho0[material[i]] - 1.0f;
+        const float restDensity = mixedProperty(mix, material, rho0, uint32_t(i), [](float r) { return r; });
+        const float s = length(v[i]), g = length(a[i]), e = rho[i] / restDensity - 1.0f;
         speed[i] = isFinite(s) ? s : INFINITY;
         accel[i] = isFinite(g) ? g : INFINITY;
         compression[i] = isFinite(e) ? e : INFINITY;

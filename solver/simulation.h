@@ -37,7 +37,7 @@ struct SimulationSetup {
     // The modules the scene's keys turned on, in registration order (those whose `needed`
     // says no are not run), and the values each scene object resolved to.
     std::vector<const ModuleSpec*> modules;
-    std::vector<std::string> materialKinds;
+    std::vector<std::string> materialKinds, materialNames;
     std::vector<ParameterValues> materialValues, sourceValues, boundaryValues;
 
     // Simulated particles.

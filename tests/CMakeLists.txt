@@ -20,6 +20,7 @@ add_executable(mmsim_tests
   heat_conduction_test.cpp
   phase_change_test.cpp
   cahn_hilliard_test.cpp
+  mixture_test.cpp
   scene_keys_test.cpp
   neighbour_probe.cpp
 )

@@ -315,7 +315,7 @@ TEST_CASE("an irreversible change moves the phase only towards the one stable ab
     const float laplacian = 0.0f;
     auto step = [&](float eta, float T, int irreversible) {
         m.irreversible = irreversible;
-        updatePhase(0, &material, &m, &laplacian, &eta, &T, 1e-3f);
+        updatePhase(0, &material, &m, MixtureView{}, &laplacian, &eta, &T, 1e-3f);
         return eta;
     };
     CHECK(step(0.3f, 320.0f, 0) < 0.3f);   // reversible: liquefies below T_m
