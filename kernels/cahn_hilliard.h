@@ -135,16 +135,23 @@ MM_INLINE void computeConcentrationRate(int i, const ConcentrationArgs& a) {
 }
 
 /// Pass 3: c += dt rate, then the post-correction of (21): each c_m in [0, 1] and sum_m c_m = 1.
-MM_INLINE void updateConcentration(int i, float* concentration, const float* rate, int M, float dt) {
+/// The particle keeps its compression rho / rho0 against its mixture's rest density (23), so
+/// that its volume m / rho follows its composition at once: held, a particle that took in the
+/// denser material would read as a dilation, hold no pressure, and sink through the walls,
+/// which push by pressure.
+MM_INLINE void updateConcentration(int i, float* concentration, const float* rate, int M, float dt,
+                                   const float* restDensity, float* density) {
     float* c = concentration + i * M;
-    float sum = 0.0f;
+    float sum = 0.0f, before = 0.0f, after = 0.0f;
     for (int m = 0; m < M; ++m) {
+        before += c[m] * restDensity[m];
         const float v = c[m] + dt * rate[i * M + m];
         c[m] = v > 0.0f ? v : 0.0f;
         sum += c[m];
     }
     if (sum > 0.0f)
-        for (int m = 0; m < M; ++m) c[m] /= sum;
+        for (int m = 0; m < M; ++m) after += (c[m] /= sum) * restDensity[m];
+    if (before > 0.0f && after > 0.0f) density[i] *= after / before;
 }
 
 }  // namespace mmsim

@@ -18,9 +18,11 @@ constexpr float kAmbientTemperature = 293.15f;
 }  // namespace
 
 ConcentrationModule::ConcentrationModule(Backend backend, const std::vector<ConcentrationMaterial>& materials,
-                                         float hottest)
-    : materials_(backend, 0), potential_(backend, 0), rate_(backend, 0), count_(int(materials.size())) {
+                                         const std::vector<float>& restDensity, float hottest)
+    : materials_(backend, 0), restDensity_(backend, 0), potential_(backend, 0), rate_(backend, 0),
+      count_(int(materials.size())) {
     materials_.upload(materials);
+    restDensity_.upload(restDensity);
     maxMobility_ = maxDiffusivity_ = maxMixingEnergy_ = maxGradientEnergy_ = 0.0f;
     for (const ConcentrationMaterial& m : materials) {
         maxMobility_ = std::max(maxMobility_, m.mobility);
@@ -54,9 +56,12 @@ void ConcentrationModule::diffuse(StepContext& ctx, float dt) {
     parallelFor(ctx.backend, "concentration_rate", n, MM_DEVICE_LAMBDA(int i) { computeConcentrationRate(i, a); });
     float* concentration = p.getFloats(field::concentration);
     const float* rate = rate_.data();
+    const float* restDensity = restDensity_.data();
+    float* density = p.get<float>(field::density);
     const int M = count_;
-    parallelFor(ctx.backend, "concentration_update", n,
-                MM_DEVICE_LAMBDA(int i) { updateConcentration(i, concentration, rate, M, dt); });
+    parallelFor(ctx.backend, "concentration_update", n, MM_DEVICE_LAMBDA(int i) {
+        updateConcentration(i, concentration, rate, M, dt, restDensity, density);
+    });
 }
 
 float ConcentrationModule::maxDiffusionStep(const StepContext& ctx) const {
@@ -143,7 +148,9 @@ ModuleSpec concentrationModuleSpec() {
         for (const std::vector<ParameterValues>* objects : {&s.sourceValues, &s.boundaryValues})
             for (const ParameterValues& v : *objects)
                 if (v.has("temperature")) hottest = std::max(hottest, float(v.number("temperature")));
-        return std::make_unique<ConcentrationModule>(s.backend, materials, hottest);
+        std::vector<float> restDensity;
+        for (const WcsphMaterial& w : s.materials) restDensity.push_back(w.restDensity);
+        return std::make_unique<ConcentrationModule>(s.backend, materials, restDensity, hottest);
     };
     return m;
 }

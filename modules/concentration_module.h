@@ -18,7 +18,8 @@ bool carriesConcentrations(const SimulationSetup& s);
 class ConcentrationModule : public Module {
 public:
     /// `hottest`: the highest temperature the scene can reach, for the step limit (K).
-    ConcentrationModule(Backend backend, const std::vector<ConcentrationMaterial>& materials, float hottest);
+    ConcentrationModule(Backend backend, const std::vector<ConcentrationMaterial>& materials,
+                        const std::vector<float>& restDensity, float hottest);
     void diffuse(StepContext& ctx, float dt) override;
     /// dt <= 0.1 h^2 / (D + L (chi / 2 + 10 xi^2 / h^2))_max: the explicit limit of the
     /// second- and fourth-order parts (L c (1 - c) <= L / 4 for the mobility matrix).
@@ -27,6 +28,7 @@ public:
 
 private:
     DeviceArray<ConcentrationMaterial> materials_;
+    DeviceArray<float> restDensity_;  // rho0 of each material, for the mixtures' (23)
     DeviceArray<float> potential_, rate_;  // M per particle, rebuilt every substep
     int count_;
     float maxMobility_, maxDiffusivity_, maxMixingEnergy_, maxGradientEnergy_;

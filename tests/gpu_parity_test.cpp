@@ -209,6 +209,39 @@ TEST_CASE("CPU and CUDA backends agree on concentrations (a separating mixture)"
     CHECK(worst < 1e-3);
 }
 
+TEST_CASE("CPU and CUDA backends agree on mixtures (23) in motion", "[gpu]") {
+    // Two columns of mixed liquids (1000 and 3000 kg/m^3, different conductivities and heat
+    // capacities) collapsing onto a floor held at 360 K, exchanging concentrations: the mixture
+    // densities, viscosities, conductivities and heat capacities on both backends.
+    REQUIRE(cudaAvailable());
+    nlohmann::json j = nlohmann::json::parse(R"({
+      "name": "mixed_dam",
+      "simulation": {"particle_spacing": 0.01, "fps": 10, "frames": 1},
+      "materials": {
+        "a": {"kind": "fluid", "density": 1000, "conductivity": 300, "heat_capacity": 4000,
+              "concentration_mobility": 1e-9},
+        "b": {"kind": "fluid", "density": 3000, "conductivity": 100, "heat_capacity": 1000,
+              "concentration_mobility": 1e-9}
+      },
+      "sources": [
+        {"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.3, 0.1], "material": "a",
+         "concentration": {"a": 0.8, "b": 0.2}, "temperature": 280},
+        {"shape": "box", "min": [0.1, 0, 0], "max": [0.2, 0.3, 0.1], "material": "b",
+         "concentration": {"a": 0.2, "b": 0.8}, "temperature": 300}
+      ],
+      "boundaries": [{"shape": "box", "mode": "container", "min": [0, 0, 0], "max": [0.6, 0.4, 0.1], "open": ["+y"],
+                      "temperature": 360, "conductivity": 300}]
+    })");
+    const Scene scene = parseScene(j);
+    Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
+    checkParity(scene, 400, cpu, gpu);
+    const double temperatures = maxDifference(cpu, gpu, "temperature", nullptr);
+    const double concentrations = maxDifference(cpu, gpu, "concentration", nullptr);
+    WARN("mixtures: temperatures within " << temperatures << " K, concentrations within " << concentrations);
+    CHECK(temperatures < 0.8);  // 1 % of the 80 K range, as for heat alone
+    CHECK(concentrations < 1e-3);
+}
+
 TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") { checkJellyParity({}); }
 
 TEST_CASE("CPU and CUDA backends agree on the jelly with the quadratic fit (walls in the fit)", "[gpu]") {
