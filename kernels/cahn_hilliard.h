@@ -1,5 +1,5 @@
 #pragma once
-// Concentrations (paper section 4, model.md section 3): each particle carries the mass
+// Concentrations (paper section 4, model.md section 3): each particle carries the volume
 // fractions c_m of the scene's M materials, evolved by the Cahn-Hilliard equations (18, 19)
 //   D c_m / Dt = div (sum_n M_mn grad mu_n),  mu_m = dF/dc_m - xi^2 lap c_m,
 // with the degenerate mobility M_mn = L (c_m delta_mn - c_m c_n) (Yang et al. 2015), whose rows
@@ -12,9 +12,11 @@
 // Fick's L (R T / V_M) dc_m, which has no singularity at c = 0 (the log's stiffness would bound
 // the step by c). So the entropy part is taken in that form and the rest,
 // mu'_m = sum_n chi_mn c_n - xi^2 lap c_m, through the matrix: the pair sums are a gradient flow
-// of the discrete free energy, which cannot rise. Laplacians are Brookshaw's (kernels/heat.h);
-// every pair's exchange is antisymmetric in mass, so each material's total mass
-// sum_i m_i c_m,i is conserved to float rounding.
+// of the discrete free energy, which cannot rise. Laplacians are Brookshaw's (kernels/heat.h).
+// Volume fractions make the paper's linear mixture of densities (23) exact: a particle keeps
+// its rest volume V0 = m / rho0_mix while its concentrations change, and its mass and density
+// follow its mixture's. Every pair's exchange is antisymmetric in V0 c_m, so each material's
+// mass sum_i V0_i c_m,i rho0_m is conserved to float rounding.
 #include <cstdint>
 
 #include "kernels/neighbour_grid.h"
@@ -42,6 +44,7 @@ struct ConcentrationArgs {
     const float* temperature;    // null: ambientTemperature everywhere
     float ambientTemperature;    // K
     const ConcentrationMaterial* materials;
+    const float* restDensity;    // rho0 of each material, kg/m^3
     int count;                   // M
     GridView grid;
     KernelParams kernel;
@@ -92,16 +95,22 @@ MM_INLINE float logarithmicMean(float x, float y) {
     return (x - y) / (logf(x) - logf(y));
 }
 
-/// Pass 2: rho_i dc_m,i/dt = -sum_j V_j rho_ij w_ij [D_ij (c_m,i - c_m,j)
-///                            + L_ij Lambda_m (dmu'_m - sum_n Lambda_n dmu'_n / sum_n Lambda_n)],
+/// A particle's rest volume m / rho0_mix, which its concentrations do not change.
+MM_INLINE float restVolume(const float* c, float mass, const float* restDensity, int M) {
+    float rho0 = 0.0f;
+    for (int m = 0; m < M; ++m) rho0 += c[m] * restDensity[m];
+    return mass / rho0;
+}
+
+/// Pass 2: dc_m,i/dt = -sum_j V0_j w_ij [D_ij (c_m,i - c_m,j)
+///                     + L_ij Lambda_m (dmu'_m - sum_n Lambda_n dmu'_n / sum_n Lambda_n)],
 /// with D = L R T / V_M, each pair's L and D the harmonic means of its particles' mixtures (a
-/// material of mobility 0 exchanges nothing), rho_ij = 2 rho_i rho_j / (rho_i + rho_j),
-/// Lambda the logarithmic means of c_i and c_j, and dmu' = mu'_i - mu'_j.
+/// material of mobility 0 exchanges nothing), V0 the rest volumes, Lambda the logarithmic
+/// means of c_i and c_j, and dmu' = mu'_i - mu'_j: V0_i dc_i = -V0_j dc_j for each pair.
 MM_INLINE void computeConcentrationRate(int i, const ConcentrationArgs& a) {
     const int M = a.count;
     const float* ci = a.concentration + i * M;
     const float* mui = a.potential + i * M;
-    const float rhoi = a.density[i];
     auto coefficients = [&](const float* c, float T, float& L, float& D) {
         const ConcentrationMaterial mix = mixtureOf(c, a.materials, M);
         L = mix.mobility;
@@ -118,8 +127,7 @@ MM_INLINE void computeConcentrationRate(int i, const ConcentrationArgs& a) {
         coefficients(cj, a.temperature ? a.temperature[j] : a.ambientTemperature, Lj, Dj);
         const float L = harmonicMean(Li, Lj), D = harmonicMean(Di, Dj);
         if (L == 0.0f) return;
-        const float rhoj = a.density[j];
-        const float weight = a.mass[j] / rhoj * (2.0f * rhoi * rhoj / (rhoi + rhoj)) * brookshawWeight(a.kernel, xij, r2);
+        const float weight = restVolume(cj, a.mass[j], a.restDensity, M) * brookshawWeight(a.kernel, xij, r2);
         float lambda[kMaxConcentrations];
         float total = 0.0f, mean = 0.0f;  // sum_n Lambda_n, then sum_n Lambda_n dmu'_n / total
         for (int n = 0; n < M; ++n) {
@@ -131,27 +139,33 @@ MM_INLINE void computeConcentrationRate(int i, const ConcentrationArgs& a) {
         for (int m = 0; m < M; ++m)
             rate[m] -= weight * (D * (ci[m] - cj[m]) + L * lambda[m] * ((mui[m] - muj[m]) - mean));
     });
-    for (int m = 0; m < M; ++m) a.rate[i * M + m] = rate[m] / rhoi;
+    for (int m = 0; m < M; ++m) a.rate[i * M + m] = rate[m];
 }
 
 /// Pass 3: c += dt rate, then the post-correction of (21): each c_m in [0, 1] and sum_m c_m = 1.
-/// The particle keeps its compression rho / rho0 against its mixture's rest density (23), so
-/// that its volume m / rho follows its composition at once: held, a particle that took in the
-/// denser material would read as a dilation, hold no pressure, and sink through the walls,
-/// which push by pressure.
+/// The particle keeps its rest volume: its mass and density change with its mixture's rest
+/// density (23), so that its compression rho / rho0 and its volume m / rho stay as they were.
+/// (With its mass held, a particle that took in the denser material would read as dilated,
+/// hold no pressure, and sink through the walls, which push by pressure.)
 MM_INLINE void updateConcentration(int i, float* concentration, const float* rate, int M, float dt,
-                                   const float* restDensity, float* density) {
+                                   const float* restDensity, float* mass, float* density) {
     float* c = concentration + i * M;
-    float sum = 0.0f, before = 0.0f, after = 0.0f;
+    // The rest densities relative to the first material's, so that materials of one density
+    // give a ratio of exactly 1 (no rounding walk of the masses).
+    const float reference = restDensity[0];
+    float sum = 0.0f, before = reference, after = reference;
     for (int m = 0; m < M; ++m) {
-        before += c[m] * restDensity[m];
+        before += c[m] * (restDensity[m] - reference);
         const float v = c[m] + dt * rate[i * M + m];
         c[m] = v > 0.0f ? v : 0.0f;
         sum += c[m];
     }
     if (sum > 0.0f)
-        for (int m = 0; m < M; ++m) after += (c[m] /= sum) * restDensity[m];
-    if (before > 0.0f && after > 0.0f) density[i] *= after / before;
+        for (int m = 0; m < M; ++m) after += (c[m] /= sum) * (restDensity[m] - reference);
+    if (before > 0.0f && after > 0.0f) {
+        mass[i] *= after / before;
+        density[i] *= after / before;
+    }
 }
 
 }  // namespace mmsim

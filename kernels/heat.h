@@ -17,6 +17,7 @@ namespace mmsim {
 struct HeatMaterial {
     float conductivity;  // k, W/(m K)
     float heatCapacity;  // c, J/(kg K)
+    float restDensity;   // rho0, kg/m^3: a mixture's c is weighed by its materials' mass shares
 };
 
 /// Twice the harmonic mean, 4 k_i k_j / (k_i + k_j): the pair's conductance in Brookshaw's
@@ -43,6 +44,14 @@ MM_INLINE float conductivityAt(uint32_t i, const HeatRateArgs& a) {
     return mixedProperty(a.mixture, a.material, a.materials, i, [](const HeatMaterial& m) { return m.conductivity; });
 }
 
+/// c of particle i; a mixture's is sum c_m rho0_m c_m / sum c_m rho0_m (volume fractions c_m).
+MM_INLINE float specificHeatAt(uint32_t i, const HeatRateArgs& a) {
+    if (!a.mixture.concentration) return a.materials[a.material[i]].heatCapacity;
+    const float capacity = mixedProperty(a.mixture, a.material, a.materials, i,
+                                         [](const HeatMaterial& m) { return m.restDensity * m.heatCapacity; });
+    return capacity / mixedProperty(a.mixture, a.material, a.materials, i, [](const HeatMaterial& m) { return m.restDensity; });
+}
+
 MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
     const Vec3 xi = a.position[i];
     const float Ti = a.temperature[i];
@@ -63,9 +72,7 @@ MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
             flux += a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
                     dot(xib, cubicGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
         });
-    const float ci =
-        mixedProperty(a.mixture, a.material, a.materials, uint32_t(i), [](const HeatMaterial& m) { return m.heatCapacity; });
-    a.temperatureRate[i] = flux / (a.density[i] * ci);
+    a.temperatureRate[i] = flux / (a.density[i] * specificHeatAt(uint32_t(i), a));
 }
 
 }  // namespace mmsim

@@ -21,8 +21,8 @@
 // sum m (c T - (Z / rho) eta) is conserved exactly whatever the step.
 //
 // A mixture (23) follows (25) with its concentrations: sum_m c_m Z_m (T - T_m) / T_m is
-// Z (T - T_mix) / T_mix with Z = sum c_m Z_m and Z / T_mix = sum c_m Z_m / T_m; its latent
-// heat per mass and heat capacity are the concentration-weighted ones.
+// Z (T - T_mix) / T_mix with Z = sum c_m Z_m and Z / T_mix = sum c_m Z_m / T_m, and its
+// heat capacity is C_H = sum c_m C_H,m (volume fractions c_m).
 #include <cstdint>
 
 #include "kernels/mixture.h"
@@ -48,8 +48,7 @@ struct PhaseMaterial {
     float gradientEnergy;        // xi^2, J/m
     int irreversible;            // 1: eta moves only towards the phase stable above T_m (egg protein
                                  // does not uncook)
-    float specificLatentHeat;    // Z / rho, J/kg (signed like Z), for mixtures
-    float heatCapacity;          // c, J/(kg K), of every material, for mixtures
+    float volumetricHeatCapacity;  // C_H = rho c, J/(m^3 K), of every material, for mixtures
 };
 
 /// dq/d eta.
@@ -94,20 +93,19 @@ MM_INLINE PhaseMaterial phaseMaterialAt(uint32_t i, const uint32_t* material, co
     PhaseMaterial m = materials[material[i]];
     if (!mix.concentration || !m.evolves) return m;
     const float* c = mix.concentration + i * uint32_t(mix.count);
-    float Z = 0.0f, drive = 0.0f, latent = 0.0f, capacity = 0.0f, mobility = 0.0f, xi2 = 0.0f;
+    float Z = 0.0f, drive = 0.0f, capacity = 0.0f, mobility = 0.0f, xi2 = 0.0f;
     for (int k = 0; k < mix.count; ++k) {
         const PhaseMaterial& mk = materials[k];
         Z += c[k] * mk.latentHeat;
         if (mk.latentHeat != 0.0f) drive += c[k] * mk.latentHeat / mk.transitionTemperature;
-        latent += c[k] * mk.specificLatentHeat;
-        capacity += c[k] * mk.heatCapacity;
+        capacity += c[k] * mk.volumetricHeatCapacity;
         mobility += c[k] * mk.mobility;
         xi2 += c[k] * mk.gradientEnergy;
     }
     m.latentHeat = Z;
     // Without latent heat the bulk term is 0 whatever T_m; keep the material's.
     if (drive != 0.0f) m.transitionTemperature = Z / drive;
-    m.latentOverCapacity = latent / capacity;
+    m.latentOverCapacity = Z / capacity;
     m.mobility = mobility;
     m.gradientEnergy = xi2;
     return m;

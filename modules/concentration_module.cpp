@@ -47,6 +47,7 @@ void ConcentrationModule::diffuse(StepContext& ctx, float dt) {
                         p.find<float>(field::temperature),
                         kAmbientTemperature,
                         materials_.data(),
+                        restDensity_.data(),
                         count_,
                         ctx.grid,
                         ctx.kernel,
@@ -57,10 +58,11 @@ void ConcentrationModule::diffuse(StepContext& ctx, float dt) {
     float* concentration = p.getFloats(field::concentration);
     const float* rate = rate_.data();
     const float* restDensity = restDensity_.data();
+    float* mass = p.get<float>(field::mass);
     float* density = p.get<float>(field::density);
     const int M = count_;
     parallelFor(ctx.backend, "concentration_update", n, MM_DEVICE_LAMBDA(int i) {
-        updateConcentration(i, concentration, rate, M, dt, restDensity, density);
+        updateConcentration(i, concentration, rate, M, dt, restDensity, mass, density);
     });
 }
 
@@ -83,7 +85,7 @@ bool carriesConcentrations(const SimulationSetup& s) {
 ModuleSpec concentrationModuleSpec() {
     ModuleSpec m;
     m.name = "concentration";
-    m.summary = "mass fractions of the scene's materials, exchanged by Cahn-Hilliard (paper eqs. 18, 19, 21, 25)";
+    m.summary = "volume fractions of the scene's materials, exchanged by Cahn-Hilliard (paper eqs. 18, 19, 21, 25)";
     m.keysOn = KeysOn::WhenGiven;
     m.materialKeys = {
         numberKey("concentration_mobility", "m^5/(J s)", 0.0, Range::nonNegative(),
@@ -99,11 +101,11 @@ ModuleSpec concentrationModuleSpec() {
                   "xi of (19): the interface's gradient energy xi^2 |grad c|^2 / 2"),
     };
     FieldSpec concentration{field::concentration, FieldType::Float32, 1, "1",
-                            "mass fraction of each material (columns: material_names); each row sums to 1 (paper eq. 21)",
+                            "volume fraction of each material (columns: material_names); each row sums to 1 (paper eq. 21)",
                             FieldExport::Always};
     concentration.perMaterial = true;
     m.sourceKeys = {fractionsKey("concentration", "pure: 1 of the source's material",
-                                 "initial mass fractions of its particles, by material name, e.g. {\"water\": 0.7, "
+                                 "initial volume fractions of its particles, by material name, e.g. {\"water\": 0.7, "
                                  "\"sugar\": 0.3}; the particles' density, viscosity, heat capacity, latent heat, "
                                  "conductivity and transition temperature are the mixtures (23), and their mass is the "
                                  "mixture's density times their volume")};

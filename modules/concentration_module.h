@@ -1,5 +1,5 @@
 #pragma once
-// Concentrations (kernels/cahn_hilliard.h): the mass fractions of the scene's materials in
+// Concentrations (kernels/cahn_hilliard.h): the volume fractions of the scene's materials in
 // every particle, exchanged between particles by the Cahn-Hilliard equations (18, 19) and
 // kept on the simplex by the post-correction of (21). On in scenes that give a concentration
 // key; each particle starts pure in its own material unless its source gives its concentrations.

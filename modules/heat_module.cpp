@@ -77,7 +77,8 @@ ModuleSpec heatModuleSpec() {
             wallConductivity = std::max(wallConductivity, float(b.number("conductivity")));
         for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
             const ParameterValues& v = s.materialValues[k];
-            const HeatMaterial h{float(v.number("conductivity")), float(v.number("heat_capacity"))};
+            const HeatMaterial h{float(v.number("conductivity")), float(v.number("heat_capacity")),
+                                 s.materials[k].restDensity};
             materials.push_back(h);
             partners = std::max(partners, h.conductivity);
         }

@@ -126,7 +126,7 @@ ModuleSpec phaseChangeModuleSpec() {
         for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
             const ParameterValues& v = s.materialValues[k];
             PhaseMaterial pm{};
-            pm.heatCapacity = float(v.number("heat_capacity"));
+            pm.volumetricHeatCapacity = float(v.number("heat_capacity") * v.number("density"));
             if (changesPhase(s.materialKinds[k], v)) {
                 const double sign = v.choice("phase_change") == "sets" ? -1.0 : 1.0;
                 const double xi = v.number("interface_energy");
@@ -136,7 +136,6 @@ ModuleSpec phaseChangeModuleSpec() {
                 pm.transitionTemperature = float(v.number("transition_temperature"));
                 pm.latentHeat = float(sign * v.number("latent_heat") * v.number("density"));
                 pm.latentOverCapacity = float(sign * v.number("latent_heat") / v.number("heat_capacity"));
-                pm.specificLatentHeat = float(sign * v.number("latent_heat"));
                 pm.mobility = float(v.number("phase_mobility"));
                 pm.gradientEnergy = float(xi * xi);
                 pm.irreversible = v.flag("irreversible") ? 1 : 0;

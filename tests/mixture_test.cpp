@@ -2,6 +2,7 @@
 // (a source's `concentration`) take the concentration-weighted density, viscosity, heat
 // capacity, conductivity, latent heat and transition temperature of their materials.
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -112,6 +113,63 @@ TEST_CASE("a column of one mixture weighs and rests at the mixture's density", "
     CHECK(deep == Approx(1.0).epsilon(0.05));
     CHECK(densest < 2000.0 * 1.01);
     CHECK(fastest < 0.05);
+}
+
+TEST_CASE("liquids that mix on a floor stay on it, and each keeps its mass", "[validation][mixture]") {
+    // A layer of the light liquid (1000 kg/m^3) on one of the heavy (3000 kg/m^3), mixing
+    // across their interface (D = L R T / V_M = 1.4e-3 m^2/s: a few spacings in 0.1 s). Each
+    // particle keeps its rest volume while its mass and density follow its mixture's
+    // (kernels/cahn_hilliard.h). With masses held, the upper layer's particles that take in
+    // the heavy liquid read as dilated, hold no pressure, and sink towards the floor; with
+    // masses held and densities rescaled, the volumes m / rho no longer tile the space, and
+    // the pressure gradient is misread.
+    json d = json::parse(R"({
+      "name": "mixing_layers",
+      "simulation": {"particle_spacing": 0.01, "fps": 20, "frames": 1, "dt_max": 5e-4},
+      "materials": {
+        "a": {"kind": "fluid", "density": 1000, "artificial_viscosity": 0.1, "concentration_mobility": 1e-8},
+        "b": {"kind": "fluid", "density": 3000, "artificial_viscosity": 0.1, "concentration_mobility": 1e-8}
+      },
+      "sources": [
+        {"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.05, 0.1], "material": "b", "initial_pressure": "hydrostatic"},
+        {"shape": "box", "min": [0, 0.05, 0], "max": [0.1, 0.1, 0.1], "material": "a", "initial_pressure": "hydrostatic"}
+      ],
+      "boundaries": [{"shape": "box", "mode": "container", "min": [0, 0, 0], "max": [0.1, 0.2, 0.1], "open": ["+y"]}]
+    })");
+    Simulation sim(buildSetup(parseScene(d), Backend::Cpu));
+    sim.initialize();
+    auto masses = [&] {
+        const std::vector<float> c = sim.particles().downloadFloats(field::concentration);
+        const std::vector<float> m = sim.particles().downloadFloats(field::mass);
+        // Volume fractions: material k's mass in particle i is V0_i c_k rho0_k, V0 = m / rho0_mix.
+        const double rho0[2] = {1000.0, 3000.0};
+        std::array<double, 2> total{0.0, 0.0};
+        for (std::size_t i = 0; i < m.size(); ++i) {
+            const double V0 = m[i] / (c[2 * i] * rho0[0] + c[2 * i + 1] * rho0[1]);
+            for (int k = 0; k < 2; ++k) total[k] += V0 * c[2 * i + k] * rho0[k];
+        }
+        return total;
+    };
+    const std::array<double, 2> before = masses();
+    sim.advanceTo(0.2);
+    const std::array<double, 2> after = masses();
+    const std::vector<Vec3> x = test::positionsOf(sim);
+    const std::vector<float> c = sim.particles().downloadFloats(field::concentration);
+    double lowest = 1.0, fastest = 0.0, mixed = 0.0;
+    const std::vector<float> v = sim.particles().downloadFloats(field::velocity);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        lowest = std::min(lowest, double(x[i].y));
+        fastest = std::max(fastest, std::sqrt(double(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
+                                                     v[3 * i + 2] * v[3 * i + 2])));
+        mixed = std::max(mixed, double(std::min(c[2 * i], c[2 * i + 1])));
+    }
+    const double drift = std::max(std::fabs(after[0] / before[0] - 1.0), std::fabs(after[1] / before[1] - 1.0));
+    MMSIM_MEASURED("mixing layers: lowest centre " << lowest << " m, fastest " << fastest << " m/s, most mixed "
+                                                   << mixed << ", mass drift " << drift);
+    CHECK(mixed > 0.2);              // they did mix
+    CHECK(lowest > 0.0025);          // no centre nearer the floor than a quarter spacing
+    CHECK(fastest < 0.1);            // m/s; the layers stay at rest
+    CHECK(drift < 1e-6);
 }
 
 TEST_CASE("a mixture melts at the concentration-weighted transition of its materials", "[validation][mixture]") {
