@@ -5,6 +5,7 @@
 // each side T = T_c + (T_side - T_c) erf(|x| / (2 sqrt(a t))), a = k / (rho c).
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -21,10 +22,10 @@ struct Side {
     double diffusivity() const { return conductivity / (density * heatCapacity); }
 };
 
-// A bar of 60 x 14 x 14 particles along x at rest, `cold` on x < 0, `hot` on x > 0. The
-// diffusivities (near 0.017 m^2/s) are chosen so that the fronts spread several spacings in
-// about a hundred steps of the diffusion limit.
-nlohmann::json barScene(const Side& cold, const Side& hot) {
+// A bar 0.6 m long and 14 x 14 particles across at rest, `cold` on x < 0, `hot` on x > 0 (60
+// particles long at the default 1 cm). The diffusivities (near 0.017 m^2/s) are chosen so that
+// the fronts spread several spacings in about a hundred steps of the diffusion limit.
+nlohmann::json barScene(const Side& cold, const Side& hot, double dx = 0.01) {
     auto material = [](const Side& s) {
         return nlohmann::json{{"kind", "fluid"}, {"density", s.density}, {"speed_of_sound", 1},
                               {"conductivity", s.conductivity}, {"heat_capacity", s.heatCapacity}};
@@ -38,6 +39,8 @@ nlohmann::json barScene(const Side& cold, const Side& hot) {
       ]
     })");
     scene["materials"] = {{"cold", material(cold)}, {"hot", material(hot)}};
+    scene["simulation"]["particle_spacing"] = dx;
+    for (nlohmann::json& s : scene["sources"]) s["max"][1] = s["max"][2] = 14 * dx;
     scene["sources"][0]["temperature"] = cold.temperature;
     scene["sources"][1]["temperature"] = hot.temperature;
     return scene;
@@ -46,12 +49,15 @@ nlohmann::json barScene(const Side& cold, const Side& hot) {
 struct BarResult {
     double contactExact = 0.0;  // K
     double worstError = 0.0;    // K, over the bar's core
+    double rmsError = 0.0;      // K, over the bar's core
     double layerCold = 0.0, layerHot = 0.0;  // K, mean of the particle layers at x = -/+ dx / 2
     double energyChange = 0.0;  // relative change of sum m c T
+    double seconds = 0.0;       // wall time of the run
 };
 
-BarResult runBar(const Side& cold, const Side& hot, double t) {
-    const Scene scene = parseScene(barScene(cold, hot));
+BarResult runBar(const Side& cold, const Side& hot, double t, double dx = 0.01) {
+    const auto start = std::chrono::steady_clock::now();
+    const Scene scene = parseScene(barScene(cold, hot, dx));
     Simulation sim(buildSetup(scene, Backend::Cpu));
     sim.initialize();
     auto energy = [&] {
@@ -72,21 +78,25 @@ BarResult runBar(const Side& cold, const Side& hot, double t) {
     const std::vector<Vec3> x = test::positionsOf(sim);
     const std::vector<float> T = sim.particles().downloadFloats(field::temperature);
     double nearCold = 0.0, nearHot = 0.0;
-    int nCold = 0, nHot = 0;
+    int nCold = 0, nHot = 0, cores = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
         // The core: more than 4 spacings (1.5 H) from the bar's sides, where every particle has
         // its full neighbourhood and the problem is one-dimensional.
-        if (std::fabs(x[i].y - 0.07) > 0.03 || std::fabs(x[i].z - 0.07) > 0.03) continue;
+        if (std::fabs(x[i].y - 7 * dx) > 3 * dx || std::fabs(x[i].z - 7 * dx) > 3 * dx) continue;
         const double xi = x[i].x;
         const Side& side = xi < 0 ? cold : hot;
         const double front = 2.0 * std::sqrt(side.diffusivity() * t);
         const double exact = Tc + (side.temperature - Tc) * std::erf(std::fabs(xi) / front);
         r.worstError = std::max(r.worstError, std::fabs(T[i] - exact));
-        if (std::fabs(xi + 0.005) < 1e-4) nearCold += T[i], ++nCold;
-        if (std::fabs(xi - 0.005) < 1e-4) nearHot += T[i], ++nHot;
+        r.rmsError += (T[i] - exact) * (T[i] - exact);
+        ++cores;
+        if (std::fabs(xi + 0.5 * dx) < 0.01 * dx) nearCold += T[i], ++nCold;
+        if (std::fabs(xi - 0.5 * dx) < 0.01 * dx) nearHot += T[i], ++nHot;
     }
     r.layerCold = nearCold / nCold;
     r.layerHot = nearHot / nHot;
+    r.rmsError = std::sqrt(r.rmsError / cores);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
 }
 
@@ -111,6 +121,15 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
     CHECK(std::fabs(contact - r.contactExact) < 2.0);
     // Heat is exchanged pairwise and antisymmetrically: conserved to float rounding.
     CHECK(std::fabs(r.energyChange) < 1e-6);
+    // Error against run time (--full): the same bar and time at 2 cm, 1 cm and 5 mm.
+    if (test::fullValidation())
+        for (const double dx : {0.02, 0.01, 0.005}) {
+            const BarResult s = runBar(cold, hot, 0.1, dx);
+            MMSIM_MEASURED("conduction jump at dx = " << dx << " m: worst " << s.worstError << " K, RMS "
+                                                      << s.rmsError << " K of 100 K in " << s.seconds
+                                                      << " s wall (CPU)");
+            CHECK(s.worstError < 1.6);
+        }
 }
 
 TEST_CASE("conduction between materials of different heat capacity follows the erf solution", "[validation][heat]") {
