@@ -11,7 +11,10 @@
 // positive semi-definite, rows summing to zero, and with it the entropy part of M dmu is exactly
 // Fick's L (R T / V_M) dc_m, which has no singularity at c = 0 (the log's stiffness would bound
 // the step by c). So the entropy part is taken in that form and the rest,
-// mu'_m = sum_n chi_mn c_n - xi^2 lap c_m, through the matrix: the pair sums are a gradient flow
+// mu'_m = sum_n chi_mn c_n + Z_m (T - T_m) / T_m (q(eta) - q(1 - eta)) - xi^2 lap c_m, through
+// the matrix (the middle term is (25)'s phase part, for materials with a latent heat Z_m: above
+// T_m a solid particle's material has the higher potential and moves into the liquid, which is
+// how a solid dissolves): the pair sums are a gradient flow
 // of the discrete free energy, which cannot rise. Laplacians are Brookshaw's (kernels/heat.h).
 // Volume fractions make the paper's linear mixture of densities (23) exact: a particle keeps
 // its rest volume V0 = m / rho0_mix while its concentrations change, and its mass and density
@@ -32,7 +35,16 @@ struct ConcentrationMaterial {
     float molarVolume;     // V_M, m^3/mol
     float mixingEnergy;    // chi, J/m^3
     float gradientEnergy;  // xi^2, J/m
+    float latentHeat;      // Z_m of (25), J/m^3 (negative for materials that set); 0: no phase part
+    float transitionTemperature;   // T_m, K
+    int smoothInterpolation;       // q = eta^2 (3 - 2 eta) (1) or q = eta (0)
 };
+
+/// q(eta) - q(1 - eta) of (25).
+MM_INLINE float phaseContrast(float eta, int smooth) {
+    auto q = [smooth](float e) { return smooth ? e * e * (3.0f - 2.0f * e) : e; };
+    return q(eta) - q(1.0f - eta);
+}
 
 constexpr float kGasConstant = 8.314462618f;  // R_G, J / (mol K)
 
@@ -43,6 +55,7 @@ struct ConcentrationArgs {
     const float* concentration;  // M per particle
     const float* temperature;    // null: ambientTemperature everywhere
     float ambientTemperature;    // K
+    const float* solidFraction;  // eta; null: no phase part in the potential
     const ConcentrationMaterial* materials;
     const float* restDensity;    // rho0 of each material, kg/m^3
     int count;                   // M
@@ -54,7 +67,7 @@ struct ConcentrationArgs {
 
 /// A particle's mixtures of the material constants, sum_m c_m A_m (23).
 MM_INLINE ConcentrationMaterial mixtureOf(const float* c, const ConcentrationMaterial* materials, int count) {
-    ConcentrationMaterial mix{0.0f, 0.0f, 0.0f, 0.0f};
+    ConcentrationMaterial mix{0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0};
     for (int m = 0; m < count; ++m) {
         mix.mobility += c[m] * materials[m].mobility;
         mix.molarVolume += c[m] * materials[m].molarVolume;
@@ -64,7 +77,7 @@ MM_INLINE ConcentrationMaterial mixtureOf(const float* c, const ConcentrationMat
     return mix;
 }
 
-/// Pass 1: mu'_m,i = sum_n chi_mn c_n,i - xi_i^2 lap c_m,i.
+/// Pass 1: mu'_m,i = sum_n chi_mn c_n,i + Z_m (T_i - T_m) / T_m (q(eta_i) - q(1 - eta_i)) - xi_i^2 lap c_m,i.
 MM_INLINE void computeChemicalPotential(int i, const ConcentrationArgs& a) {
     const int M = a.count;
     const float* ci = a.concentration + i * M;
@@ -80,6 +93,12 @@ MM_INLINE void computeChemicalPotential(int i, const ConcentrationArgs& a) {
         float interaction = 0.0f;
         for (int n = 0; n < M; ++n)
             if (n != m) interaction += 0.5f * (a.materials[m].mixingEnergy + a.materials[n].mixingEnergy) * ci[n];
+        const ConcentrationMaterial& cm = a.materials[m];
+        if (a.solidFraction && cm.latentHeat != 0.0f) {
+            const float T = a.temperature ? a.temperature[i] : a.ambientTemperature;
+            interaction += cm.latentHeat * (T - cm.transitionTemperature) / cm.transitionTemperature *
+                           phaseContrast(a.solidFraction[i], cm.smoothInterpolation);
+        }
         a.potential[i * M + m] = interaction - xi2 * lap[m];
     }
 }

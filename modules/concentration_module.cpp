@@ -18,7 +18,7 @@ constexpr float kAmbientTemperature = 293.15f;
 }  // namespace
 
 ConcentrationModule::ConcentrationModule(Backend backend, const std::vector<ConcentrationMaterial>& materials,
-                                         const std::vector<float>& restDensity, float hottest)
+                                         const std::vector<float>& restDensity, float hottest, float coldest)
     : materials_(backend, 0), restDensity_(backend, 0), potential_(backend, 0), rate_(backend, 0),
       count_(int(materials.size())) {
     materials_.upload(materials);
@@ -29,6 +29,11 @@ ConcentrationModule::ConcentrationModule(Backend backend, const std::vector<Conc
         maxDiffusivity_ = std::max(maxDiffusivity_, m.mobility * kGasConstant * hottest / m.molarVolume);
         maxMixingEnergy_ = std::max(maxMixingEnergy_, std::abs(m.mixingEnergy));
         maxGradientEnergy_ = std::max(maxGradientEnergy_, m.gradientEnergy);
+        // The phase part's contrast between a solid and a liquid particle, 2 |Z (T - T_m) / T_m|.
+        if (m.latentHeat != 0.0f)
+            for (const float T : {hottest, coldest})
+                maxMixingEnergy_ = std::max(maxMixingEnergy_, 2.0f * std::abs(m.latentHeat * (T - m.transitionTemperature) /
+                                                                               m.transitionTemperature));
     }
 }
 
@@ -46,6 +51,7 @@ void ConcentrationModule::diffuse(StepContext& ctx, float dt) {
                         p.getFloats(field::concentration),
                         p.find<float>(field::temperature),
                         kAmbientTemperature,
+                        p.find<float>(field::phase),
                         materials_.data(),
                         restDensity_.data(),
                         count_,
@@ -110,7 +116,7 @@ ModuleSpec concentrationModuleSpec() {
                                  "conductivity and transition temperature are the mixtures (23), and their mass is the "
                                  "mixture's density times their volume")};
     m.particleFields = {concentration};
-    m.reads = {field::temperature};
+    m.reads = {field::temperature, field::phase};
     m.needed = [](const SimulationSetup& s) { return carriesConcentrations(s); };
     m.initializeFields = [](const SimulationSetup& s, ParticleStore& p) {
         const std::size_t M = s.materialValues.size(), n = s.position.size();
@@ -140,19 +146,32 @@ ModuleSpec concentrationModuleSpec() {
                                                      std::to_string(kMaxConcentrations) + " materials, not " +
                                                      std::to_string(s.materialValues.size()));
         std::vector<ConcentrationMaterial> materials;
-        for (const ParameterValues& v : s.materialValues) {
+        for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
+            const ParameterValues& v = s.materialValues[k];
             const double xi = v.number("concentration_interface_energy");
-            materials.push_back({float(v.number("concentration_mobility")), float(v.number("molar_volume")),
-                                 float(v.number("mixing_energy")), float(xi * xi)});
+            ConcentrationMaterial cm{float(v.number("concentration_mobility")), float(v.number("molar_volume")),
+                                     float(v.number("mixing_energy")), float(xi * xi), 0.0f, 0.0f, 0};
+            // The phase part of (25) where the material has a transition (phase_change keys).
+            if (v.has("transition_temperature") && v.number("transition_temperature") > 0.0 &&
+                v.number("latent_heat") > 0.0) {
+                const double sign = v.choice("phase_change") == "sets" ? -1.0 : 1.0;
+                cm.latentHeat = float(sign * v.number("latent_heat") * v.number("density"));
+                cm.transitionTemperature = float(v.number("transition_temperature"));
+                cm.smoothInterpolation = v.choice("phase_interpolation") == "smooth" ? 1 : 0;
+            }
+            materials.push_back(cm);
         }
-        // The hottest the scene can get: its hottest source or wall (heat has no other source).
-        float hottest = kAmbientTemperature;
+        // The hottest and coldest the scene can get: its sources and walls (heat has no other source).
+        float hottest = kAmbientTemperature, coldest = kAmbientTemperature;
         for (const std::vector<ParameterValues>* objects : {&s.sourceValues, &s.boundaryValues})
             for (const ParameterValues& v : *objects)
-                if (v.has("temperature")) hottest = std::max(hottest, float(v.number("temperature")));
+                if (v.has("temperature")) {
+                    hottest = std::max(hottest, float(v.number("temperature")));
+                    coldest = std::min(coldest, float(v.number("temperature")));
+                }
         std::vector<float> restDensity;
         for (const WcsphMaterial& w : s.materials) restDensity.push_back(w.restDensity);
-        return std::make_unique<ConcentrationModule>(s.backend, materials, restDensity, hottest);
+        return std::make_unique<ConcentrationModule>(s.backend, materials, restDensity, hottest, coldest);
     };
     return m;
 }

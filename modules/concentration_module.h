@@ -17,12 +17,13 @@ bool carriesConcentrations(const SimulationSetup& s);
 
 class ConcentrationModule : public Module {
 public:
-    /// `hottest`: the highest temperature the scene can reach, for the step limit (K).
+    /// `hottest`, `coldest`: the temperatures the scene can reach, for the step limit (K).
     ConcentrationModule(Backend backend, const std::vector<ConcentrationMaterial>& materials,
-                        const std::vector<float>& restDensity, float hottest);
+                        const std::vector<float>& restDensity, float hottest, float coldest);
     void diffuse(StepContext& ctx, float dt) override;
     /// dt <= 0.1 h^2 / (D + L (chi / 2 + 10 xi^2 / h^2))_max: the explicit limit of the
-    /// second- and fourth-order parts (L c (1 - c) <= L / 4 for the mobility matrix).
+    /// second- and fourth-order parts (L c (1 - c) <= L / 4 for the mobility matrix); chi
+    /// stands for the largest of the mixing energies and the phase part's contrast.
     float maxDiffusionStep(const StepContext& ctx) const override;
     std::size_t scratchBytesPerParticle() const override { return 2 * sizeof(float) * std::size_t(count_); }
 

@@ -136,8 +136,11 @@ ModuleSpec solidStressModuleSpec() {
                            "psi, at most friction_angle (0 in the paper)"),
                  plasticAndGranular),
     };
+    // The keys are a solid's: a liquid beside it (water around a dissolving bunny) reads none.
+    for (ParameterSpec& p : m.materialKeys)
+        if (p.kinds.empty()) p.kinds = kSolidKinds;
     m.checkMaterial = [](const std::string& kind, const ParameterValues& v, const std::string& path) {
-        if (kind == "elastic" || v.number("dilatancy_angle") <= v.number("friction_angle")) return;
+        if ((kind != "plastic" && kind != "granular") || v.number("dilatancy_angle") <= v.number("friction_angle")) return;
         throw Error(ErrorKind::InvalidScene, path + ".dilatancy_angle: = " + std::to_string(v.number("dilatancy_angle")) +
                                                  " must not exceed friction_angle (" +
                                                  std::to_string(v.number("friction_angle")) + ")");

@@ -202,6 +202,54 @@ TEST_CASE("a mixture melts at the concentration-weighted transition of its mater
     CHECK(above < 0.5);
 }
 
+TEST_CASE("above its transition a solid gives its material to the liquid beside it (the phase part of (25))",
+          "[validation][mixture]") {
+    // Two blocks of one half-and-half mixture at rest, side by side, held at `held`: the left
+    // one sampled as a, a solid (eta = 1) whose material melts at 300 K, the right one as b, a
+    // liquid (eta = 0). The phase part of (25), Z_a (T - T_a) / T_a (q(eta) - q(1 - eta)),
+    // raises a's potential in the solid above 300 K: a leaves the solid for the liquid; below
+    // 300 K it gathers in the solid; without the term nothing moves, the mixture being uniform.
+    auto solidShare = [](double held) {
+        json d = json::parse(R"({
+          "name": "dissolving",
+          "simulation": {"particle_spacing": 0.01, "fps": 10, "frames": 1, "gravity": [0, 0, 0]},
+          "materials": {
+            "a": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3,
+                  "conductivity": 1, "heat_capacity": 1000, "phase_mobility": 0,
+                  "transition_temperature": 300, "latent_heat": 0.1, "concentration_mobility": 1e-3,
+                  "molar_volume": 2437.4},
+            "b": {"kind": "fluid", "density": 1000, "speed_of_sound": 1, "conductivity": 1, "heat_capacity": 1000,
+                  "concentration_mobility": 1e-3, "molar_volume": 2437.4}
+          },
+          "sources": [
+            {"shape": "box", "min": [0, 0, 0], "max": [0.06, 0.06, 0.06], "material": "a"},
+            {"shape": "box", "min": [0.06, 0, 0], "max": [0.12, 0.06, 0.06], "material": "b"}
+          ]
+        })");
+        for (json& src : d["sources"]) {
+            src["concentration"] = kHalfAndHalf;
+            src["temperature"] = held;
+        }
+        Simulation sim(buildSetup(parseScene(d), Backend::Cpu));
+        sim.initialize();
+        sim.advanceTo(0.1);
+        const std::vector<float> c = sim.particles().downloadFloats(field::concentration);
+        const std::vector<uint32_t> material = sim.particles().downloadWords(field::material);
+        double sum = 0.0;
+        int n = 0;
+        for (std::size_t i = 0; i < material.size(); ++i)
+            if (material[i] == 0) sum += c[2 * i], ++n;
+        return sum / n;  // mean c_a in the solid block
+    };
+    const double hot = solidShare(330.0), cold = solidShare(270.0), at = solidShare(300.0);
+    MMSIM_MEASURED("phase part of (25): c_a in the solid block " << hot << " at 330 K, " << at << " at 300 K, "
+                                                                 << cold << " at 270 K");
+    // Z (T - T_m) / T_m = +-10 J/m^3 (Z = 100 J/m^3) against R T / V_M = 1 J/m^3: a strong pull either way.
+    CHECK(hot < 0.45);
+    CHECK(cold > 0.55);
+    CHECK(at == Approx(0.5).margin(1e-4));
+}
+
 TEST_CASE("a source's concentrations are strict", "[unit][mixture]") {
     json d = json::parse(R"({
       "name": "bad_mixture",
