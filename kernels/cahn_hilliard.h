@@ -14,8 +14,8 @@
 // mu'_m = sum_n chi_mn c_n + Z_m (T - T_m) / T_m (q(eta) - q(1 - eta)) - xi^2 lap c_m, through
 // the matrix (the middle term is (25)'s phase part, for materials with a latent heat Z_m: above
 // T_m a solid particle's material has the higher potential and moves into the liquid, which is
-// how a solid dissolves): the pair sums are a gradient flow
-// of the discrete free energy, which cannot rise. Laplacians are Brookshaw's (kernels/heat.h).
+// how a solid dissolves): the pair sums are a gradient flow of the discrete free energy, which
+// cannot rise. Laplacians are Brookshaw's (kernels/heat.h).
 // Volume fractions make the paper's linear mixture of densities (23) exact: a particle keeps
 // its rest volume V0 = m / rho0_mix while its concentrations change, and its mass and density
 // follow its mixture's. Every pair's exchange is antisymmetric in V0 c_m, so each material's

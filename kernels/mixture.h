@@ -2,7 +2,8 @@
 // Mixture properties (paper eq. 23, model.md section 5): where a scene carries concentrations,
 // a particle's density, viscosity, heat capacity, latent heat, conductivity and transition
 // temperature are the averages A_i = sum_m c_m,i A_m of its materials' values, weighed by its
-// mass fractions; without concentrations each particle is its own material.
+// volume fractions (kernels/cahn_hilliard.h); without concentrations each particle is its own
+// material.
 #include <cstdint>
 
 #include "kernels/platform.h"
