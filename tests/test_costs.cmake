@@ -6,7 +6,9 @@ set(mmsim_test_costs
   "^granular column" 135
   "^a rotating elastic cube" 130
   "^cantilever" 115
+  "^a solid ball of phase" 105
   "^hydrostatic tank" 60
+  "^liquids that mix" 35
   "^dam break" 45
   "^an elastic block dropped" 40
   "^a block sliding" 30
