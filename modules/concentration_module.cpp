@@ -117,20 +117,34 @@ ModuleSpec concentrationModuleSpec() {
                                  "mixture's density times their volume")};
     m.particleFields = {concentration};
     m.reads = {field::temperature, field::phase};
-    m.needed = [](const SimulationSetup& s) { return carriesConcentrations(s); };
+    m.needed = carriesConcentrations;
     m.initializeFields = [](const SimulationSetup& s, ParticleStore& p) {
         const std::size_t M = s.materialValues.size(), n = s.position.size();
-        const std::vector<std::string>& names = s.materialNames;
+        // Each source's normalised fractions, by material index; empty: pure in its material.
+        std::vector<std::vector<float>> bySource(s.sourceValues.size());
+        for (std::size_t k = 0; k < bySource.size(); ++k) {
+            const std::map<std::string, double> given = s.sourceValues[k].fractions("concentration");
+            if (given.empty()) continue;
+            bySource[k].assign(M, 0.0f);
+            float sum = 0.0f;
+            for (const auto& [name, value] : given) {
+                const std::size_t m = std::size_t(std::find(s.materialNames.begin(), s.materialNames.end(), name) -
+                                                  s.materialNames.begin());
+                bySource[k][m] = float(value);
+                sum += float(value);
+            }
+            for (float& v : bySource[k]) v /= sum;
+        }
         std::vector<float> c(n * M, 0.0f), mass = p.downloadFloats(field::mass), density = p.downloadFloats(field::density);
         for (std::size_t i = 0; i < n; ++i) {
             float* ci = &c[i * M];
-            const std::map<std::string, double> given = s.sourceValues[s.sourceOf[i]].fractions("concentration");
-            if (given.empty()) ci[s.material[i]] = 1.0f;
-            float sum = 0.0f, rho = 0.0f;
-            for (const auto& [name, value] : given)
-                ci[std::find(names.begin(), names.end(), name) - names.begin()] = float(value);
-            for (std::size_t k = 0; k < M; ++k) sum += ci[k];
-            for (std::size_t k = 0; k < M; ++k) rho += (ci[k] /= sum) * s.materials[k].restDensity;
+            const std::vector<float>& given = bySource[s.sourceOf[i]];
+            if (given.empty()) {
+                ci[s.material[i]] = 1.0f;
+                continue;
+            }
+            float rho = 0.0f;
+            for (std::size_t k = 0; k < M; ++k) rho += (ci[k] = given[k]) * s.materials[k].restDensity;
             // The sampled mass and density are the own material's; a mixture's are rho_mix / rho0 of them.
             const float scale = rho / s.materials[s.material[i]].restDensity;
             mass[i] *= scale;
