@@ -9,6 +9,7 @@ packages=(
   libopenvdb-dev libboost-iostreams-dev libblosc-dev libtbb-dev libhdf5-dev hdf5-tools
   libeigen3-dev libcli11-dev nlohmann-json3-dev libspdlog-dev catch2
   glmark2-data  # the Stanford bunny (models/bunny.obj), for mesh sources
+  slurm-wlm munge  # tests/slurm_test.sh starts its own single-node Slurm
 )
 [ "${1:-}" = "--tools" ] && packages+=(python3-h5py python3-openvdb python3-matplotlib paraview python3-paraview xvfb)
 missing=()

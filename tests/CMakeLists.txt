@@ -48,3 +48,7 @@ set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE
 
 add_test(NAME cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES LABELS io COST 70)
+
+# A single-node Slurm of its own (tests/slurm_test.sh); skipped (77) where Slurm cannot start.
+add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES LABELS io COST 300 SKIP_RETURN_CODE 77)
