@@ -142,9 +142,10 @@ if wait_done "${limited}_1" 900; then
   n=$(same_frames "$work/limited/sand_column_a0.9_wedge1" "$work/reference") && [ "$n" -eq 5 ] &&
     ok "time limit: all $n frames byte-identical to the uninterrupted run" || fail "time limit: frames differ from the uninterrupted run ($n)"
   # Slurm holds a requeued job two minutes unless the script lets it go: each requeue may
-  # cost a start (a few seconds), not minutes.
+  # cost a start (a few seconds), not minutes (half the reference again allows for other tests
+  # sharing the cores).
   took=$(( $(date +%s) - limited_start ))
-  [ "$took" -lt $((reference_s + 15 * ${restarts:-0} + 30)) ] &&
+  [ "$took" -lt $((reference_s * 3 / 2 + 15 * ${restarts:-0} + 30)) ] &&
     ok "time limit: $took s in all against $reference_s s uninterrupted" || fail "time limit: $took s in all against $reference_s s uninterrupted"
 else
   fail "time-limited task did not finish in 900 s"; tail -5 "$work/mmsim-wedge-${limited}_1.log"
