@@ -68,6 +68,7 @@ set(HOST_SOURCES
   io/particle_frame_hdf5.cpp
   driver/run_scene.cpp
   driver/bench.cpp
+  driver/cost_estimate.cpp
   io/vdb_cache.cpp
   io/mesh_source.cpp
   io/frame_writer.cpp

@@ -17,6 +17,7 @@
 
 #include "io/cache_info.h"
 #include "driver/bench.h"
+#include "driver/cost_estimate.h"
 #include "driver/run_scene.h"
 #include "driver/run_summary.h"
 #include "io/scene.h"
@@ -94,6 +95,21 @@ int cmdCheck(const CommonOptions& o) {
         report["speed_of_sound_m_per_s"][scene.materials[i].name] = setup.materials[i].soundSpeed;
     report["memory_bytes"] = Simulation::estimateBytes(setup);
     report["memory"] = megabytes(Simulation::estimateBytes(setup));
+    // The run's cost on each backend, from the initial state's time step.
+    Simulation sim(setup);
+    sim.initialize();
+    nlohmann::json estimate;
+    CostEstimate e;
+    for (const Backend b : {Backend::Cpu, Backend::Cuda}) {
+        e = estimateCost(sim, b, scene.simulation.fps, scene.simulation.frames);
+        estimate["first_time_step_s"] = e.firstTimeStep;
+        estimate["steps_per_frame"] = std::lround(e.stepsPerFrame);
+        estimate["steps"] = std::lround(e.steps);
+        estimate[backendName(b)] = {{"seconds_per_step", e.secondsPerStep}, {"wall_s", e.wallSeconds},
+                                    {"assumption", e.assumption}};
+    }
+    if (e.stepsPerFrame > kManyStepsPerFrame) estimate["warning"] = manyStepsWarning(e);
+    report["estimate"] = estimate;
     std::cout << report.dump(2) << std::endl;
     return 0;
 }

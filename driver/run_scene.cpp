@@ -9,6 +9,7 @@
 
 #include "io/checkpoint.h"
 #include "io/frame_writer.h"
+#include "driver/cost_estimate.h"
 #include "driver/output_folder.h"
 #include "io/particle_frame.h"
 #include "io/scene_setup.h"
@@ -135,6 +136,14 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     if (options.resume)
         result.resumedFrom = resumeFromCheckpoint(sim, options.outputDir, scene.name, result.sceneHash,
                                                   options.firstFrame > 0 ? options.firstFrame : lastFrame);
+    // Said before the first step, so that a mistyped value that makes a frame take a million
+    // steps shows at once, not after hours.
+    const CostEstimate cost =
+        estimateCost(sim, options.backend, scene.simulation.fps, lastFrame - std::max(result.resumedFrom, 0));
+    spdlog::info("estimate: {} steps ({} a frame, time step {} s at the start), about {} on this backend",
+                 std::lround(cost.steps), std::lround(cost.stepsPerFrame), formatNumber(cost.firstTimeStep),
+                 formatDuration(cost.wallSeconds));
+    if (cost.stepsPerFrame > kManyStepsPerFrame) spdlog::warn("{}", manyStepsWarning(cost));
 
     std::vector<std::string> materialNames;
     for (const MaterialConfig& m : scene.materials) materialNames.push_back(m.name);

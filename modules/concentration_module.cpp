@@ -92,6 +92,7 @@ ModuleSpec concentrationModuleSpec() {
     ModuleSpec m;
     m.name = "concentration";
     m.summary = "volume fractions of the scene's materials, exchanged by Cahn-Hilliard (paper eqs. 18, 19, 21, 25)";
+    m.cost = {3, 5};  // us per particle-step on one CPU thread, ns on an H100
     m.keysOn = KeysOn::WhenGiven;
     m.materialKeys = {
         numberKey("concentration_mobility", "m^5/(J s)", 0.0, Range::nonNegative(),

@@ -47,6 +47,7 @@ ModuleSpec heatModuleSpec() {
     ModuleSpec m;
     m.name = "heat";
     m.summary = "temperature conducted between particles and to walls held at a temperature (paper eq. 22)";
+    m.cost = {1, 1.5};  // us per particle-step on one CPU thread, ns on an H100
     m.keysOn = KeysOn::WhenGiven;
     m.materialKeys = {
         requiredNumberKey("conductivity", "W/(m K)", Range::nonNegative(),

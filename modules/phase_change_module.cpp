@@ -58,6 +58,7 @@ ModuleSpec phaseChangeModuleSpec() {
     ModuleSpec m;
     m.name = "phase_change";
     m.summary = "solid fraction that melts or sets at a transition temperature, with latent heat (paper eqs. 20, 22, 25)";
+    m.cost = {1, 1.5};  // us per particle-step on one CPU thread, ns on an H100
     m.keysOn = KeysOn::WhenGiven;
     m.requires = {"heat"};
     m.materialKeys = {

@@ -98,6 +98,7 @@ ModuleSpec solidStressModuleSpec() {
     ModuleSpec m;
     m.name = "solid_stress";
     m.summary = "deviatoric stress of elastic, plastic (Drucker-Prager) and granular solids, with the Jaumann rate";
+    m.cost = {5, 13};  // us per particle-step on one CPU thread, ns on an H100
     m.keysOn = KeysOn::ForKinds;
     m.kinds = kSolidKinds;
     m.forces = ForceRole::Adds;

@@ -61,6 +61,7 @@ ModuleSpec wcsphModuleSpec() {
     ModuleSpec m;
     m.name = "wcsph";
     m.summary = "weakly compressible SPH: continuity density, Tait pressure, viscosity, gravity, particle walls";
+    m.cost = {5.8, 9};  // us per particle-step on one CPU thread, ns on an H100
     m.keysOn = KeysOn::Always;
     m.kinds = {"fluid"};
     m.forces = ForceRole::Writes;

@@ -33,6 +33,8 @@ float reduceMax(Backend b, const float* data, int n);
 
 /// Sets the CPU worker-thread count (0 = all hardware threads).
 void setCpuThreads(int threads);
+/// The CPU worker threads parallelFor uses.
+int cpuThreadCount();
 
 namespace detail {
 void cpuParallelFor(int n, const std::function<void(int, int)>& range);

@@ -23,10 +23,6 @@ namespace mmsim {
 namespace {
 std::unique_ptr<tbb::global_control> threadLimit;
 
-int cpuThreadCount() {
-    return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-}
-
 std::string cpuModelName() {
     std::ifstream in("/proc/cpuinfo");
     std::string line;
@@ -65,6 +61,10 @@ void radixSortPairs(uint32_t* keys, uint32_t* values, int n) {
 }  // namespace
 
 const char* backendName(Backend b) { return b == Backend::Cuda ? "cuda" : "cpu"; }
+
+int cpuThreadCount() {
+    return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
 
 void setCpuThreads(int threads) {
     threadLimit.reset();

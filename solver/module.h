@@ -106,6 +106,12 @@ struct ModuleSpec {
     /// scene reader refuses a scene without them, naming their keys.
     std::vector<std::string> requires;
     std::vector<GridSpec> grids;
+    /// What one particle-step of this module costs, for the estimate `mmsim check` prints
+    /// (measured on the paper's scenes: BENCHMARKS.md, "Cost before the run").
+    struct StepCost {
+        double cpuThreadMicroseconds = 0.0;  // on one CPU thread (the work splits over threads)
+        double gpuNanoseconds = 0.0;         // on an H100
+    } cost;
     /// Rules between a material's keys ("dilatancy_angle must not exceed friction_angle");
     /// throws a scene error naming the key under `path`.
     std::function<void(const std::string& kind, const ParameterValues&, const std::string& path)> checkMaterial;

@@ -103,6 +103,7 @@ public:
     };
     /// The modules a setup runs, in registration order.
     static std::vector<ActiveModule> makeModules(const SimulationSetup& setup);
+    const std::vector<ActiveModule>& modules() const { return modules_; }
     /// Bytes per particle a module adds: its particle fields and its scratch arrays.
     static std::size_t bytesPerParticle(const ActiveModule& m);
     /// Device memory a run of this setup takes: particle fields, boundary, grids, scratch.

@@ -22,6 +22,7 @@ add_executable(mmsim_tests
   cahn_hilliard_test.cpp
   mixture_test.cpp
   scene_keys_test.cpp
+  cost_estimate_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)
