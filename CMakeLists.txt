@@ -60,6 +60,7 @@ set(HOST_SOURCES
   solver/backend_cpu.cpp
   solver/parameters.cpp
   solver/material_constants.cpp
+  solver/energy.cpp
   modules/registry.cpp
   io/json_reader.cpp
   io/scene.cpp

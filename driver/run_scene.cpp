@@ -190,6 +190,9 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         f->time = sim.time();
         f->materialNames = materialNames;
         f->sceneJson = sceneJson;
+        const Energy e = sim.energy();
+        f->scalars = {{"energy_kinetic", e.kinetic}, {"energy_gravitational", e.gravitational}, {"energy_elastic", e.elastic}};
+        result.energies.push_back({frame, sim.time(), e});
         std::shared_ptr<VdbFrame> grids;
         if (writeGrids) grids = buildVdbFrame(*f, *sampler, sim.kernel().H, vdb);
         result.captureSeconds += secondsSince(captureStart);

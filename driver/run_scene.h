@@ -47,6 +47,14 @@ struct RunResult {
     // Conservation: relative change of the total particle mass over the run (0 while no module
     // moves mass between particles; emitters and dissolution will).
     double massRelativeChange = 0.0;
+    // The energy of each frame this run wrote: a run that gains energy beyond the work of
+    // gravity and the walls shows here.
+    struct FrameEnergy {
+        int frame;
+        double time;
+        Energy energy;
+    };
+    std::vector<FrameEnergy> energies;
 };
 
 /// Runs the scene; `result` is filled as it goes, so that a run that throws still reports what

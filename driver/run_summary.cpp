@@ -29,6 +29,14 @@ nlohmann::json runSummary(const Scene& scene, const RunOptions& options, const R
         files.push_back({{"path", f}, {"bytes", ec ? -1 : (long long)bytes}});
     }
     const StepStats& s = r.stats;
+    // Per frame written: kinetic, gravitational and elastic energy (J). Static walls, viscosity,
+    // friction and plasticity only take energy away: a positive change is the method's own.
+    nlohmann::json energy = nlohmann::json::array();
+    for (const RunResult::FrameEnergy& f : r.energies)
+        energy.push_back({{"frame", f.frame}, {"time", f.time}, {"kinetic", f.energy.kinetic},
+                          {"gravitational", f.energy.gravitational}, {"elastic", f.energy.elastic},
+                          {"total", f.energy.total()}});
+    const double energyChange = r.energies.size() > 1 ? r.energies.back().energy.total() - r.energies.front().energy.total() : 0.0;
     return {
         {"mmsim_version", MMSIM_VERSION},
         {"scene", scene.name},
@@ -47,7 +55,9 @@ nlohmann::json runSummary(const Scene& scene, const RunOptions& options, const R
         {"wall_s", r.wallSeconds},
         {"ms_per_step", r.steps > 0 ? 1e3 * r.stepSeconds / double(r.steps) : 0.0},
         {"output_s", {{"copy_and_grids", r.captureSeconds}, {"writer", r.writeSeconds}, {"step_loop_waited", r.waitSeconds}}},
-        {"conservation", {{"mass_relative_change", r.massRelativeChange}, {"max_compression", s.maxCompression}}},
+        {"conservation", {{"mass_relative_change", r.massRelativeChange}, {"max_compression", s.maxCompression},
+                          {"energy_change_J", energyChange}}},
+        {"energy_J", energy},
         {"files", files},
         {"exit_code", exitCode},
         {"message", message},

@@ -2,6 +2,7 @@
 // One frame of particle data on the host, as it goes into a cache file.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "solver/particle_store.h"
@@ -21,6 +22,9 @@ struct ParticleFrame {
     std::vector<FrameField> fields;
     std::vector<std::string> materialNames;
     std::string sceneJson;  // the resolved scene, stored so a cache explains itself
+    // Scalar attributes of the frame beyond the above, in SI units named by the key
+    // ("energy_kinetic": J): written and read back as double attributes.
+    std::vector<std::pair<std::string, double>> scalars;
 };
 
 /// Copies the named fields of a store to the host.

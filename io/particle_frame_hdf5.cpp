@@ -39,6 +39,7 @@ void fillFrame(hid_t file, const std::string& finalPath, const ParticleFrame& f)
     writeScalarAttribute(file, "frame", H5T_NATIVE_INT, f.frame, finalPath);
     writeScalarAttribute(file, "time", H5T_NATIVE_DOUBLE, f.time, finalPath);
     writeScalarAttribute(file, "particle_count", H5T_NATIVE_INT, f.count, finalPath);
+    for (const auto& [name, value] : f.scalars) writeScalarAttribute(file, name.c_str(), H5T_NATIVE_DOUBLE, value, finalPath);
     writeStringAttribute(file, "units", "SI: m, s, kg (time in s; every dataset has its own units attribute)", finalPath);
     writeStringAttribute(file, "creator", "mmsim", finalPath);
     writeStringAttribute(file, "description",
@@ -96,6 +97,18 @@ ParticleFrame readParticleFrameHdf5(const std::string& path, bool withData) {
         H5Id c(H5Aopen(file, "particle_count", H5P_DEFAULT), H5Aclose);
         H5Aread(c, H5T_NATIVE_INT, &f.count);
     }
+    // Every other floating-point attribute of the file is one of the frame's scalars.
+    H5Aiterate2(file, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+                [](hid_t loc, const char* name, const H5A_info_t*, void* out) -> herr_t {
+                    if (std::string(name) == "time") return 0;
+                    H5Id a(H5Aopen(loc, name, H5P_DEFAULT), H5Aclose);
+                    H5Id type(H5Aget_type(a), H5Tclose);
+                    double value = 0.0;
+                    if (H5Tget_class(type) == H5T_FLOAT && H5Aread(a, H5T_NATIVE_DOUBLE, &value) >= 0)
+                        static_cast<ParticleFrame*>(out)->scalars.emplace_back(name, value);
+                    return 0;
+                },
+                &f);
     for (const std::string& name : linkNames(file)) {
         H5Id ds(H5Dopen2(file, name.c_str(), H5P_DEFAULT), H5Dclose);
         H5Id space(H5Dget_space(ds), H5Sclose);

@@ -25,6 +25,7 @@ Simulation::Simulation(const SimulationSetup& s)
         restDensity.push_back(m.restDensity);
     }
     restDensity_.upload(restDensity);
+    for (const SolidMaterial& m : s.solids) shearModulus_.push_back(m.model == SolidModel::None ? 0.0f : m.shearModulus);
     modules_ = makeModules(s);
     for (const ForceRole role : {ForceRole::Writes, ForceRole::Adds, ForceRole::Constrains})
         for (const ActiveModule& m : modules_)

@@ -9,6 +9,7 @@
 
 #include "kernels/elastoplastic.h"
 #include "kernels/wcsph.h"
+#include "solver/energy.h"
 #include "solver/module.h"
 #include "solver/neighbour_grid.h"
 
@@ -90,6 +91,8 @@ public:
 
     double time() const { return time_; }
     const StepStats& stats() const { return stats_; }
+    /// The particles' kinetic, gravitational and elastic energy now (a host copy: per frame).
+    Energy energy() const { return measureEnergy(particles_, gravity_, shearModulus_); }
     ParticleStore& particles() { return particles_; }
     const ParticleStore& particles() const { return particles_; }
     const ParticleStore& boundaryParticles() const { return boundary_; }
@@ -129,6 +132,7 @@ private:
     std::vector<ActiveModule> modules_;
     std::vector<Module*> forceOrder_;  // by ForceRole: Writes, Adds, Constrains
     DeviceArray<float> restDensity_;                   // per material, kg/m^3
+    std::vector<float> shearModulus_;                  // per material, Pa; 0 for liquids
     DeviceArray<float> speed_, accel_, compression_;  // per-step reduction inputs
     double time_ = 0.0;
     StepStats stats_;

@@ -23,6 +23,7 @@ add_executable(mmsim_tests
   mixture_test.cpp
   scene_keys_test.cpp
   cost_estimate_test.cpp
+  energy_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)

@@ -76,6 +76,11 @@ expect 0 "run" -- "$mmsim" run "$work/small.json" -o "$work/run" --backend cpu
 n=$(ls "$work/run" | grep -c '^small\.[0-9]\{4\}\.h5$')
 [ "$n" -eq 4 ] || { echo "FAIL: run wrote $n frames, expected 4 (0..3)"; failures=$((failures + 1)); }
 ls -a "$work/run" | grep -q tmp && { echo "FAIL: temporary files left"; failures=$((failures + 1)); }
+# Each frame's energy: HDF5 attributes (J) and, per frame, in run.json.
+h5dump -a energy_kinetic "$work/run/small.0003.h5" 2>/dev/null | grep -q 'H5T_IEEE_F64' ||
+  { echo "FAIL: frame 3 has no energy_kinetic attribute"; failures=$((failures + 1)); }
+[ "$(grep -o '"gravitational"' "$work/run/run.json" | wc -l)" -eq 4 ] ||
+  { echo "FAIL: run.json lacks the energy of each of the 4 frames"; failures=$((failures + 1)); }
 
 "$mmsim" run "$work/small.json" -o "$work/bnd" --set output.boundary=true --frames 0-0 --backend cpu 2>/dev/null
 [ -f "$work/bnd/small.boundary.h5" ] || { echo "FAIL: output.boundary wrote no boundary file"; failures=$((failures + 1)); }
