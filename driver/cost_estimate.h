@@ -12,7 +12,7 @@ namespace mmsim {
 struct CostEstimate {
     double firstTimeStep = 0.0;  // s, what the limits allow in the initial state
     double stepsPerFrame = 0.0;
-    double steps = 0.0;           // frames 0 to simulation.frames
+    double steps = 0.0;           // over the frames asked for
     double secondsPerStep = 0.0;
     double wallSeconds = 0.0;
     std::string assumption;       // what the numbers take for granted, for the reader
