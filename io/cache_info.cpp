@@ -21,6 +21,7 @@ json describeParticleFrame(const std::string& path) {
     const ParticleFrame f = readParticleFrameHdf5(path);
     json j{{"file", path}, {"kind", "particles"}, {"scene", f.sceneName}, {"frame", f.frame},
            {"time", f.time}, {"particles", f.count}, {"materials", f.materialNames}};
+    for (const auto& [name, value] : f.scalars) j["scalars"][name] = value;
     j["fields"] = json::array();
     for (const FrameField& field : f.fields) {
         const int c = field.spec.components;
@@ -106,6 +107,11 @@ void formatParticles(std::ostringstream& os, const json& j) {
     os << j["file"].get<std::string>() << ": scene '" << j["scene"].get<std::string>() << "', frame "
        << j["frame"].get<int>() << ", t = " << j["time"].get<double>() << " s, " << j["particles"].get<int>()
        << " particles\n";
+    if (j.contains("scalars")) {
+        os << " ";
+        for (auto& [name, value] : j["scalars"].items()) os << " " << name << " = " << value.get<double>();
+        os << "\n";
+    }
     for (const json& f : j["fields"])
         os << "  " << f["name"].get<std::string>() << " [" << f["units"].get<std::string>() << "]  "
            << numbers(f["min"]) << " .. " << numbers(f["max"]) << "\n";
