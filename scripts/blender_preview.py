@@ -11,6 +11,7 @@ temperature) through the shader's attribute lookup. The camera and lights are pl
 --bounds (the scene's extent over the frames chosen, so all frames share one view), the
 scene's y axis up, onto a grey floor.
 """
+import argparse
 import math
 import sys
 
@@ -28,7 +29,6 @@ SURFACE = (0.25, 0.45, 0.85)  # what --look surface is painted with, unless --su
 
 
 def args():
-    import argparse
     argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
     ap = argparse.ArgumentParser()
     ap.add_argument("vdb")
