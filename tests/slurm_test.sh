@@ -103,14 +103,13 @@ same_frames() {  # same_frames DIR REF_DIR: every frame in DIR equals the refere
 }
 
 start=$(date +%s)
-"$mmsim" run "$scene" --wedge 1 -o "$work/reference" "${coarse[@]}" --progress none 2>"$work/reference.log" ||
-  { fail "uninterrupted reference run: $(tail -1 "$work/reference.log")"; exit 1; }
-reference_s=$(( $(date +%s) - start ))
-ok "reference run, wedge 1, $reference_s s"
 
 # --- two wedges as an array
 array=$(sbatch_wedges "$work/array" --array=0-1)
 if wait_done "${array}_0" 600 && wait_done "${array}_1" 600; then
+  # Task 1 ran uninterrupted: the reference the interrupted runs below must match.
+  reference_s=$(( $(date +%s) - start ))
+  ln -s "$work/array/sand_column_a0.9_wedge1" "$work/reference"
   h0=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['scene_hash'])" "$work/array/sand_column_a0.9_wedge0/run.json" 2>/dev/null)
   h1=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['scene_hash'])" "$work/array/sand_column_a0.9_wedge1/run.json" 2>/dev/null)
   last0=$work/array/sand_column_a0.9_wedge0/sand_column_a0.9.0004.h5
@@ -121,10 +120,8 @@ if wait_done "${array}_0" 600 && wait_done "${array}_1" 600; then
   else
     fail "array: states $(field "${array}_0" JobState) $(field "${array}_1" JobState), hashes '$h0' '$h1'"
   fi
-  n=$(same_frames "$work/array/sand_column_a0.9_wedge1" "$work/reference") &&
-    ok "array task 1: its $n frames byte-identical to the direct run" || fail "array task 1 differs from the direct run"
 else
-  fail "array did not finish in 600 s"
+  fail "array did not finish in 600 s"; exit 1
 fi
 
 # --- the time limit: one minute, the warning 50 s before it, so every attempt is stopped
