@@ -82,14 +82,14 @@ struct StefanResult {
 // (tests/heat_conduction_test.cpp), and the front is the melt's thickness, sum (1 - eta) dx
 // along the bar, from that plane. The mobility makes the transition fast against the front
 // (a layer melts at most 1 K above T_m), so that the front is heat-limited as in Stefan's.
-// The bar is 30 x 14 x 14 spacings on a wall 3 deep, at every spacing.
-StefanResult stefanRun(double dx, const std::vector<double>& times) {
+// The bar is `length` x `across` x `across` spacings on a wall 3 deep.
+StefanResult stefanRun(double dx, const std::vector<double>& times, int length = 30, int across = 14) {
     json d = restingScene();
     d["simulation"]["particle_spacing"] = dx;
     d["materials"]["butter"] = meltingMaterial();
-    d["sources"] = json::array({json{{"shape", "box"}, {"min", {3 * dx, 0, 0}}, {"max", {33 * dx, 14 * dx, 14 * dx}},
+    d["sources"] = json::array({json{{"shape", "box"}, {"min", {3 * dx, 0, 0}}, {"max", {(3 + length) * dx, across * dx, across * dx}},
                                      {"material", "butter"}, {"temperature", 300}}});
-    d["boundaries"] = json::array({json{{"shape", "box"}, {"min", {0, 0, 0}}, {"max", {3 * dx, 14 * dx, 14 * dx}},
+    d["boundaries"] = json::array({json{{"shape", "box"}, {"min", {0, 0, 0}}, {"max", {3 * dx, across * dx, across * dx}},
                                         {"mode", "solid"}, {"temperature", 400}, {"conductivity", 16.9}}});
     const auto start = std::chrono::steady_clock::now();
     Simulation sim(buildSetup(parseScene(d), Backend::Cpu));
@@ -104,8 +104,10 @@ StefanResult stefanRun(double dx, const std::vector<double>& times) {
         double melt = 0.0;
         int core = 0;
         for (std::size_t i = 0; i < x.size(); ++i) {
-            // The bar's core, 3.5 spacings from its sides, where the problem is one-dimensional.
-            if (std::fabs(x[i].y - 7 * dx) > 3.5 * dx || std::fabs(x[i].z - 7 * dx) > 3.5 * dx) continue;
+            // The bar's core, within 3.5 cm of its axis (at 1 cm and 14 across, 3.5 spacings from
+            // its sides), where the problem is one-dimensional.
+            const double axis = 0.5 * across * dx;
+            if (std::fabs(x[i].y - axis) > 0.0351 || std::fabs(x[i].z - axis) > 0.0351) continue;
             if (x[i].x < 3.5 * dx + 1e-6) ++core;
             melt += (1.0 - eta[i]) * dx;
         }
@@ -123,14 +125,21 @@ StefanResult stefanRun(double dx, const std::vector<double>& times) {
 }  // namespace
 
 TEST_CASE("a slab on a hot wall melts with the Stefan front 2 lambda sqrt(a t)", "[validation][phase]") {
-    // CI-sized: 1 cm spacing; the full length adds 2 cm and 5 mm (error against run time).
+    // CI-sized: 1 cm spacing, 30 x 14 x 14. The full length (error against run time) keeps the
+    // bar 0.16 m long and 0.14 m across at 2 cm, 1 cm and 5 mm: what does not converge at a
+    // fixed count across is the free surface's slower conduction along it (the conduction test's).
+    double coarser = 1.0;
     for (const double dx : test::ciOrFull(std::vector<double>{0.01}, std::vector<double>{0.02, 0.01, 0.005})) {
-        const StefanResult r = stefanRun(dx, {0.1, 0.2, 0.3});
+        const bool full = test::fullValidation();
+        const StefanResult r = full ? stefanRun(dx, {0.1, 0.2, 0.3}, int(std::lround(0.16 / dx)), int(std::lround(0.14 / dx)))
+                                    : stefanRun(dx, {0.1, 0.2, 0.3});
         MMSIM_MEASURED("Stefan at dx = " << dx << " m: worst " << 100.0 * r.worst << " % in " << r.seconds
                                          << " s wall (CPU)");
         // 5 %: the held plane's offset and the SPH Laplacian on a lattice of H = 2.6 spacings
         // (the erf tests' 1.6 % of the jump), over a front a few spacings deep.
         CHECK(r.worst < 0.05);
+        if (full) CHECK(r.worst < coarser);
+        coarser = r.worst;
         // What came in through the wall is the enthalpy gained: it must be positive and the melt
         // must hold it (a latent term of the wrong sign heats the melt instead of cooling it).
         CHECK(r.gainedHeat);
