@@ -7,14 +7,25 @@
 // error, which falls as the spacing (README). CI-sized at 5 across, within 10 %: the method's
 // error there is 7 %, and the first-order fit ran 34 % long at 4 across and 17 % at 6.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 
-#include "tests/validation_support.h"
+#include "tests/study_support.h"
 
 using namespace mmsim;
 
-TEST_CASE("cantilever beam oscillates at its first-mode frequency", "[validation][solid]") {
-    const int across = test::ciOrFull(5, 8);  // CI-sized: 1/7 of the particle-steps
+namespace {
+
+struct CantileverResult {
+    double period = 0.0;           // Euler-Bernoulli's, s
+    double measured = 0.0;         // s; 0 if the tip never came back through rest
+    double peak = 0.0;             // m, the tip's largest deflection
+    double linearAmplitude = 0.0;  // V0 / omega, m
+    test::StudyRun run;
+};
+
+CantileverResult runCantilever(int across, double cfl = 0.4) {
+    const auto start = std::chrono::steady_clock::now();
     const double L = 0.2, h = 0.02, E = 2e6, nu = 0.3, rho = 1000.0, dx = h / across;
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "cantilever",
@@ -27,8 +38,9 @@ TEST_CASE("cantilever beam oscillates at its first-mode frequency", "[validation
       ]
     })");
     j["simulation"]["particle_spacing"] = dx;
+    j["simulation"]["cfl"] = cfl;
     const Scene scene = parseScene(j);
-    SimulationSetup setup = buildSetup(scene, Backend::Cpu);
+    SimulationSetup setup = buildSetup(scene, test::backend());
 
     // First-mode shape f(x) (clamped-free, kL = 1.8751), normalised to 1 at the tip.
     const double kL = 1.87510407, k = kL / L;
@@ -43,6 +55,9 @@ TEST_CASE("cantilever beam oscillates at its first-mode frequency", "[validation
 
     const double omega = (kL / L) * (kL / L) * std::sqrt(E * h * h / (12.0 * rho));
     const double period = 2.0 * 3.14159265358979 / omega;
+    CantileverResult r;
+    r.period = period;
+    r.linearAmplitude = V0 / omega;
     Simulation sim(setup);
     sim.initialize();
 
@@ -76,12 +91,33 @@ TEST_CASE("cantilever beam oscillates at its first-mode frequency", "[validation
         tPrev = t;
         yPrev = y;
     }
+    r.measured = measured;
+    r.peak = peak;
+    r.run = {long(sim.particles().size()), long(sim.stats().steps), test::secondsSince(start),
+             measured > 0.0 ? std::fabs(measured / period - 1.0) : 1.0};
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("cantilever beam oscillates at its first-mode frequency", "[validation][solid]") {
+    const int across = test::ciOrFull(5, 8);  // CI-sized: 1/7 of the particle-steps
+    const CantileverResult c = runCantilever(across);
+    const double period = c.period, measured = c.measured, peak = c.peak;
     MMSIM_MEASURED(across << " across: analytic period " << period << " s, measured " << measured << " s, tip amplitude " << peak
-                            << " m (V0 / omega = " << V0 / omega << " m), nu = " << nu);
+                            << " m (V0 / omega = " << c.linearAmplitude << " m)");
     REQUIRE(measured > 0.0);
     CHECK(std::fabs(measured - period) / period < test::ciOrFull(0.10, 0.05));
     // It is a bending oscillation of the expected size, not a drift: the amplitude is within a
     // factor 1.5 of the linear theory's V0 / omega.
-    CHECK(peak > V0 / omega / 1.5);
-    CHECK(peak < V0 / omega * 1.5);
+    CHECK(peak > c.linearAmplitude / 1.5);
+    CHECK(peak < c.linearAmplitude * 1.5);
+}
+
+TEST_CASE("study: cantilever period against Euler-Bernoulli", "[.study]") {
+    // 2 to 16 particles across the 2 cm beam (spacings 1 cm to 1.25 mm).
+    for (const double dx : test::studyLadder(0.01))
+        for (const double cfl : test::studyCfls())
+            test::reportStudy("cantilever", "|period / Euler-Bernoulli's - 1|", "1", dx, cfl,
+                              runCantilever(int(std::lround(0.02 / dx)), cfl).run);
 }

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "modules/heat_module.h"
-#include "tests/validation_support.h"
+#include "tests/study_support.h"
 
 using namespace mmsim;
 
@@ -54,12 +54,13 @@ struct BarResult {
     double layerCold = 0.0, layerHot = 0.0;  // K, mean of the particle layers at x = -/+ dx / 2
     double energyChange = 0.0;  // relative change of sum m c T
     double seconds = 0.0;       // wall time of the run
+    long particles = 0, steps = 0;
 };
 
 BarResult runBar(const Side& cold, const Side& hot, double t, double dx = 0.01, int across = 14) {
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = parseScene(barScene(cold, hot, dx, across));
-    Simulation sim(buildSetup(scene, Backend::Cpu));
+    Simulation sim(buildSetup(scene, test::backend()));
     sim.initialize();
     auto energy = [&] {
         const std::vector<float> T = sim.particles().downloadFloats(field::temperature);
@@ -98,7 +99,9 @@ BarResult runBar(const Side& cold, const Side& hot, double t, double dx = 0.01, 
     r.layerCold = nearCold / nCold;
     r.layerHot = nearHot / nHot;
     r.rmsError = std::sqrt(r.rmsError / cores);
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.seconds = test::secondsSince(start);
+    r.particles = long(x.size());
+    r.steps = long(sim.stats().steps);
     return r;
 }
 
@@ -137,6 +140,17 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
             CHECK(s.worstError < coarser);
             coarser = s.worstError;
         }
+    }
+}
+
+TEST_CASE("study: conduction across a jump in conductivity", "[.study]") {
+    // The first test's bar, 0.14 m across at every spacing, 4 cm to 5 mm (2.5 mm on a GPU).
+    // One CFL factor: the step is dt_max or the diffusion limit, never the CFL's (c0 = 1 m/s).
+    const Side cold{1000.0, 1.0, 16.9, 300.0}, hot{250.0, 1.0, 4.225, 400.0};
+    for (const double dx : test::studyLadder(0.04)) {
+        const BarResult b = runBar(cold, hot, 0.1, dx, int(std::lround(0.14 / dx)));
+        test::reportStudy("conduction", "worst |T - erf solution| of a 100 K jump", "K", dx, 0.4,
+                          {b.particles, b.steps, b.seconds, b.worstError});
     }
 }
 

@@ -4,20 +4,34 @@
 // acoustic mode, whose amplitude is about 2 % of rho g H, must match rho0 g (H - y) within 2 %
 // of rho0 g H; the water must be still, and the free surface must stay where the fill put it.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 
-#include "tests/validation_support.h"
+#include "tests/study_support.h"
 
 using namespace mmsim;
 
-TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "[validation][hydrostatic]") {
-    const Scene scene = test::loadConfig("hydrostatic_tank.json");
+namespace {
+
+struct TankResult {
+    double worst = 0.0;    // largest |p - rho0 g (H - y)| / (rho0 g H) over the interior
+    double fastest = 0.0;  // m/s
+    double top = 0.0;      // m, the highest particle centre
+    int interior = 0;
+    test::StudyRun run;
+};
+
+// Settles the tank for `settle` s, then averages each particle's position and pressure over the
+// next `window` s, and compares the pressures of the particles at least `margin` from every wall
+// and from the surface with rho0 g (H - y).
+TankResult runTank(const Scene& scene, double settle, double window, double margin) {
+    const auto start = std::chrono::steady_clock::now();
     const ShapeConfig& water = scene.sources.at(0).shape;
     const double H = water.max[1] - water.min[1];
-    const double rho0 = scene.materials.at(0).values.number("density"), g = 9.81, dx = scene.simulation.particleSpacing;
-    Simulation sim(buildSetup(scene, Backend::Cpu));
+    const double rho0 = scene.materials.at(0).values.number("density"), g = 9.81;
+    Simulation sim(buildSetup(scene, test::backend()));
     sim.initialize();
-    const double settle = test::ciOrFull(0.2, 0.3), window = test::ciOrFull(0.11, 0.2);
     sim.advanceTo(settle);
 
     // Time averages per particle (by id: the neighbour sort reorders particles every step).
@@ -36,27 +50,50 @@ TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "
         }
     }
     const std::vector<float> v = sim.particles().downloadFloats(field::velocity);
-    double worst = 0.0, top = 0.0, fastest = 0.0;
-    int interior = 0;
+    TankResult r;
     for (std::size_t i = 0; i < x.size(); ++i) {
-        top = std::max(top, double(x[i].y));
-        fastest = std::max(fastest, std::sqrt(double(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
-                                                     v[3 * i + 2] * v[3 * i + 2])));
-        // Interior: at least three spacings from every wall and from the surface.
-        const double m = 3.0 * dx;
+        r.top = std::max(r.top, double(x[i].y));
+        r.fastest = std::max(r.fastest, std::sqrt(double(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
+                                                         v[3 * i + 2] * v[3 * i + 2])));
+        const double m = margin;
         if (x[i].x < water.min[0] + m || x[i].x > water.max[0] - m || x[i].z < water.min[2] + m ||
             x[i].z > water.max[2] - m || x[i].y < water.min[1] + m || x[i].y > water.max[1] - m)
             continue;
-        ++interior;
+        ++r.interior;
         const double expected = rho0 * g * (H - (x[i].y - water.min[1]));
-        worst = std::max(worst, std::fabs(p[i] - expected) / (rho0 * g * H));
+        r.worst = std::max(r.worst, std::fabs(p[i] - expected) / (rho0 * g * H));
     }
-    MMSIM_MEASURED("interior particles " << interior << ", worst pressure error " << worst << " of rho g H, fastest "
-                               << fastest << " m/s, top particle at " << top << " m");
-    REQUIRE(interior > 1000);
-    CHECK(worst < 0.02);
-    CHECK(fastest < 0.02);  // m/s; free fall over one spacing would be 0.44 m/s
+    r.run = {long(n), long(sim.stats().steps), test::secondsSince(start), r.worst};
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "[validation][hydrostatic]") {
+    const Scene scene = test::loadConfig("hydrostatic_tank.json");
+    const ShapeConfig& water = scene.sources.at(0).shape;
+    const double dx = scene.simulation.particleSpacing;
+    // Interior: at least three spacings from every wall and from the surface.
+    const TankResult r = runTank(scene, test::ciOrFull(0.2, 0.3), test::ciOrFull(0.11, 0.2), 3.0 * dx);
+    MMSIM_MEASURED("interior particles " << r.interior << ", worst pressure error " << r.worst << " of rho g H, fastest "
+                                         << r.fastest << " m/s, top particle at " << r.top << " m");
+    REQUIRE(r.interior > 1000);
+    CHECK(r.worst < 0.02);
+    CHECK(r.fastest < 0.02);  // m/s; free fall over one spacing would be 0.44 m/s
     // The surface stays within a fifth of a spacing of the fill height (its centre half a
     // spacing below): the water is compressed by rho g H / (7 B) ~ 0.3 % at the bottom, not more.
-    CHECK(std::fabs(top + 0.5 * dx - water.max[1]) < 0.2 * dx);
+    CHECK(std::fabs(r.top + 0.5 * dx - water.max[1]) < 0.2 * dx);
+}
+
+TEST_CASE("study: hydrostatic tank pressure", "[.study]") {
+    // 2 cm to 2.5 mm; the interior is the CI case's at every spacing, 3 cm from the walls.
+    for (const double dx : test::studyLadder(0.02))
+        for (const double cfl : test::studyCfls()) {
+            const Scene scene = test::loadConfig("hydrostatic_tank.json",
+                                                 {"simulation.particle_spacing=" + std::to_string(dx),
+                                                  "simulation.cfl=" + std::to_string(cfl)});
+            const TankResult r = runTank(scene, 0.3, 0.2, 0.03);
+            test::reportStudy("hydrostatic", "worst |p - rho g (H - y)| / (rho g H) in the interior", "1", dx, cfl,
+                              r.run);
+        }
 }

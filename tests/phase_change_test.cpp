@@ -13,7 +13,7 @@
 #include "modules/heat_module.h"
 #include "modules/solid_stress_module.h"
 #include "solver/errors.h"
-#include "tests/validation_support.h"
+#include "tests/study_support.h"
 
 using namespace mmsim;
 using nlohmann::json;
@@ -74,6 +74,7 @@ struct StefanResult {
     double worst = 0.0;     // largest |front / exact - 1| over the times
     double seconds = 0.0;   // wall time of the run
     bool gainedHeat = false;
+    long particles = 0, steps = 0;
 };
 
 // One-phase Stefan problem: the solid starts at its melting point, the wall is held at
@@ -92,7 +93,7 @@ StefanResult stefanRun(double dx, const std::vector<double>& times, int length =
     d["boundaries"] = json::array({json{{"shape", "box"}, {"min", {0, 0, 0}}, {"max", {3 * dx, across * dx, across * dx}},
                                         {"mode", "solid"}, {"temperature", 400}, {"conductivity", 16.9}}});
     const auto start = std::chrono::steady_clock::now();
-    Simulation sim(buildSetup(parseScene(d), Backend::Cpu));
+    Simulation sim(buildSetup(parseScene(d), test::backend()));
     sim.initialize();
     const double a = 16.9 / 1000.0, lambda = stefanLambda(0.5);
     const double h0 = enthalpyOf(sim, {{200.0, 1.0}});
@@ -117,8 +118,10 @@ StefanResult stefanRun(double dx, const std::vector<double>& times, int length =
                                                << " m (" << 100.0 * (front / exact - 1.0) << " %)");
         r.worst = std::max(r.worst, std::fabs(front / exact - 1.0));
     }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.seconds = test::secondsSince(start);
     r.gainedHeat = enthalpyOf(sim, {{200.0, 1.0}}) > h0;
+    r.particles = sim.particles().size();
+    r.steps = long(sim.stats().steps);
     return r;
 }
 
@@ -143,6 +146,16 @@ TEST_CASE("a slab on a hot wall melts with the Stefan front 2 lambda sqrt(a t)",
         // What came in through the wall is the enthalpy gained: it must be positive and the melt
         // must hold it (a latent term of the wrong sign heats the melt instead of cooling it).
         CHECK(r.gainedHeat);
+    }
+}
+
+TEST_CASE("study: Stefan front of a slab melting on a hot wall", "[.study]") {
+    // The full-length bar, 0.16 m long and 0.14 m across, 4 cm to 5 mm (2.5 mm on a GPU).
+    // One CFL factor: the step is the diffusion limit's or the solid's, as in the conduction study.
+    for (const double dx : test::studyLadder(0.04)) {
+        const StefanResult r = stefanRun(dx, {0.1, 0.2, 0.3}, int(std::lround(0.16 / dx)), int(std::lround(0.14 / dx)));
+        test::reportStudy("stefan", "worst |front / exact - 1| at 0.1, 0.2 and 0.3 s", "%", dx, 0.4,
+                          {r.particles, r.steps, r.seconds, 100.0 * r.worst});
     }
 }
 

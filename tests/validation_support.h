@@ -38,6 +38,13 @@ inline std::string configPath(const std::string& name) {
     return std::string(root ? root : MMSIM_SOURCE_DIR) + "/configs/" + name;
 }
 
+/// The backend the validation cases run on: MMSIM_TEST_BACKEND=cuda on a machine with a GPU
+/// (the study's GPU series), the CPU otherwise.
+inline Backend backend() {
+    const char* v = std::getenv("MMSIM_TEST_BACKEND");
+    return v != nullptr && std::string(v) == "cuda" ? Backend::Cuda : Backend::Cpu;
+}
+
 inline Scene loadConfig(const std::string& name, const std::vector<std::string>& overrides = {}) {
     return loadScene(configPath(name), overrides);
 }

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Error against run time: runs the validation cases of the study (the [.study] test cases, each
+# on a ladder of spacings, each half the last, and where the CFL sets the step two CFL factors)
+# on one backend, and keeps one JSON line per run in docs/accuracy/study_<backend>.jsonl (a
+# case's earlier lines there are replaced); then scripts/accuracy_report.py rewrites ACCURACY.md
+# and docs/images/accuracy_<case>.png from every series kept.
+#   scripts/accuracy_study.sh [cpu|cuda] [TESTS_BINARY]     (default: cpu, build/tests/mmsim_tests)
+# Environment: STUDY_CASES (default: all five below), LEVELS (the ladder's length for every
+# case; by default 4 on a GPU and, on the CPU, what this 2-core class of machine runs in a few
+# minutes a case), COMMIT (recorded with each run; default: git's HEAD), REPORT=0 (no report).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+backend=${1:-cpu}
+tests=${2:-build/tests/mmsim_tests}
+[ -x "$tests" ] || { echo "accuracy_study: no test binary at $tests (scripts/build.sh)" >&2; exit 66; }
+commit=${COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unknown)}
+out=docs/accuracy/study_$backend.jsonl
+mkdir -p docs/accuracy
+touch "$out"
+declare -A name=([conduction]="study: conduction*" [stefan]="study: Stefan*" [hydrostatic]="study: hydrostatic*"
+                 [dam_break]="study: dam break*" [cantilever]="study: cantilever*")
+declare -A cpu_levels=([conduction]=4 [stefan]=4 [hydrostatic]=2 [dam_break]=2 [cantilever]=2)
+for case in ${STUDY_CASES:-conduction stefan hydrostatic dam_break cantilever}; do
+  [ -n "${name[$case]:-}" ] || { echo "accuracy_study: no case '$case' (${!name[*]})" >&2; exit 64; }
+  levels=${LEVELS:-$([ "$backend" = cuda ] && echo 4 || echo "${cpu_levels[$case]}")}
+  echo "== $case: $levels spacings on $backend"
+  runs=$(mktemp)
+  MMSIM_TEST_BACKEND=$backend MMSIM_STUDY_LEVELS=$levels "$tests" "${name[$case]}" |
+    sed -un 's/^study: //p' | tee "$runs"
+  [ -s "$runs" ] || { echo "accuracy_study: $case printed no runs" >&2; exit 70; }
+  # Replace the case's earlier runs on this backend; stamp the new ones with the date and commit.
+  /usr/bin/python3 - "$out" "$case" "$commit" "$runs" <<'PY'
+import datetime, json, sys
+path, case, commit, runs = sys.argv[1:]
+kept = [l for l in open(path) if l.strip() and json.loads(l)["case"] != case]
+stamp = {"date": datetime.date.today().isoformat(), "commit": commit}
+new = [json.dumps({**json.loads(l), **stamp}, sort_keys=True) + "\n" for l in open(runs) if l.strip()]
+open(path, "w").writelines(kept + new)
+PY
+  rm -f "$runs"
+done
+[ "${REPORT:-1}" = 0 ] || /usr/bin/python3 scripts/accuracy_report.py
