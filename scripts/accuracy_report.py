@@ -24,6 +24,10 @@ CASES = {
     "hydrostatic": ("Hydrostatic tank", "the pressure rho0 g (H - y), 0.3 s settled, averaged over 0.2 s"),
     "dam_break": ("Dam-break front", "Martin & Moyce (1952), n^2 = 2, six points up to Z = 5"),
     "cantilever": ("Cantilever period", "Euler-Bernoulli's first bending mode, a 2 cm beam 10 times as long"),
+    "column_a0.9": ("Granular column collapse, a = 0.9",
+                    "Lube et al. (2004): run-out 1.24 a, the scene's column and E, at rest at 0.8 s"),
+    "column_a2.0": ("Granular column collapse, a = 2.0",
+                    "Lube et al. (2004): run-out 1.6 a^(1/2), the scene's column and E, at 1.2 s"),
     "conduction": ("Conduction across a jump in conductivity",
                    "two semi-infinite media (Carslaw & Jaeger 1959, 2.15) at 0.1 s, a bar 0.14 m across"),
     "stefan": ("Stefan front of a melting slab",
@@ -93,6 +97,30 @@ def what_halving_buys(points):
     return a["error"] / b["error"], b["wall_s"] / max(a["wall_s"], 1e-9), b
 
 
+def sweep_section():
+    """The stability sweep's table (scripts/stability_sweep.sh), one row per case and backend."""
+    rows = []
+    for path in sorted(glob.glob(os.path.join(ROOT, "docs/accuracy/sweep_*.jsonl"))):
+        with open(path) as f:
+            rows += [json.loads(line) for line in f if line.strip()]
+    if not rows:
+        return []
+    out = ["## Stability sweep", "",
+           "Written from `docs/accuracy/sweep_<backend>.jsonl` (`scripts/stability_sweep.sh`): small scenes at",
+           "the ends of each parameter's range. A run passes when it ends with its energy never more than",
+           "5 % above where it started (the walls do no work), no particle centre below the floor's face and",
+           "finite positions, or when it stops with exit 70 naming the cause; a time limit is a hang.", "",
+           "| case | scene | settings | backend | exit | steps | wall (s) | energy gain / start | lowest centre (mm) | verdict | date | commit |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        gain = (f"{r['energy_gain'] / r['energy_start_J']:.2%}" if r.get("energy_start_J") else "-")
+        low = f"{r['lowest_m'] * 1000:.2f}" if r.get("lowest_m") is not None else "-"
+        steps = f"{r['steps']:,}" if r.get("steps") is not None else "-"
+        out.append(f"| {r['case']} | {r['scene']} | `{r['set'] or 'base'}` | {r['backend']} | {r['exit']} | {steps} | "
+                   f"{r['wall_s']:g} | {gain} | {low} | {r['verdict']} | {r['date']} | {r['commit']} |")
+    return out + [""]
+
+
 def main():
     runs = load()
     out = ["# Accuracy: error against run time", "",
@@ -127,6 +155,7 @@ def main():
                 out.append(f"| {backend} | {device} | {r['dx'] * 1000:g} | {cfl:g} | {r['particles']:,} | "
                            f"{r['steps']:,} | {r['wall_s']:.3g} | {r['error']:.3g} | {r['date']} | {r['commit']} |")
         out.append("")
+    out += sweep_section()
     with open(os.path.join(ROOT, "ACCURACY.md"), "w") as f:
         f.write("\n".join(out))
     print("wrote ACCURACY.md and", len({r["case"] for r in runs}), "plots")

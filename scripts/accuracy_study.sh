@@ -5,9 +5,9 @@
 # case's earlier lines there are replaced); then scripts/accuracy_report.py rewrites ACCURACY.md
 # and docs/images/accuracy_<case>.png from every series kept.
 #   scripts/accuracy_study.sh [cpu|cuda] [TESTS_BINARY]     (default: cpu, build/tests/mmsim_tests)
-# Environment: STUDY_CASES (default: all five below), LEVELS (the ladder's length for every
-# case; by default 4 on a GPU and, on the CPU, what this 2-core class of machine runs in a few
-# minutes a case), COMMIT (recorded with each run; default: git's HEAD), REPORT=0 (no report).
+# Environment: STUDY_CASES (default: all six below), LEVELS (the ladder's length for every
+# case; by default 4 on a GPU, 3 for the columns, and on the CPU what this 2-core class of
+# machine runs in a few minutes a case), COMMIT (recorded with each run; default: git's HEAD), REPORT=0 (no report).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-cpu}
@@ -18,11 +18,12 @@ out=docs/accuracy/study_$backend.jsonl
 mkdir -p docs/accuracy
 touch "$out"
 declare -A name=([conduction]="study: conduction*" [stefan]="study: Stefan*" [hydrostatic]="study: hydrostatic*"
-                 [dam_break]="study: dam break*" [cantilever]="study: cantilever*")
-declare -A cpu_levels=([conduction]=4 [stefan]=4 [hydrostatic]=2 [dam_break]=2 [cantilever]=2)
-for case in ${STUDY_CASES:-conduction stefan hydrostatic dam_break cantilever}; do
+                 [dam_break]="study: dam break*" [cantilever]="study: cantilever*" [column]="study: granular column*")
+declare -A cpu_levels=([conduction]=4 [stefan]=4 [hydrostatic]=2 [dam_break]=2 [cantilever]=2 [column]=1)
+declare -A gpu_levels=([column]=3)
+for case in ${STUDY_CASES:-conduction stefan hydrostatic dam_break cantilever column}; do
   [ -n "${name[$case]:-}" ] || { echo "accuracy_study: no case '$case' (${!name[*]})" >&2; exit 64; }
-  levels=${LEVELS:-$([ "$backend" = cuda ] && echo 4 || echo "${cpu_levels[$case]}")}
+  levels=${LEVELS:-$([ "$backend" = cuda ] && echo "${gpu_levels[$case]:-4}" || echo "${cpu_levels[$case]}")}
   echo "== $case: $levels spacings on $backend"
   runs=$(mktemp)
   MMSIM_TEST_BACKEND=$backend MMSIM_STUDY_LEVELS=$levels "$tests" "${name[$case]}" |
@@ -32,7 +33,8 @@ for case in ${STUDY_CASES:-conduction stefan hydrostatic dam_break cantilever}; 
   /usr/bin/python3 - "$out" "$case" "$commit" "$runs" <<'PY'
 import datetime, json, sys
 path, case, commit, runs = sys.argv[1:]
-kept = [l for l in open(path) if l.strip() and json.loads(l)["case"] != case]
+mine = lambda name: name == case or name.startswith(case + "_")  # column: column_a0.9, column_a2.0
+kept = [l for l in open(path) if l.strip() and not mine(json.loads(l)["case"])]
 stamp = {"date": datetime.date.today().isoformat(), "commit": commit}
 new = [json.dumps({**json.loads(l), **stamp}, sort_keys=True) + "\n" for l in open(runs) if l.strip()]
 open(path, "w").writelines(kept + new)
