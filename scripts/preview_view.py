@@ -6,7 +6,8 @@ scene file stored in each, the particles' extent over all of them).
     scripts/preview_view.py FRAME.h5...
 
 - look: a volume coloured by the solid fraction where the scene has phases, by the second
-  material's concentration where it mixes, else a surface painted by the first material's kind;
+  material's concentration where it mixes, else a surface painted by the first material's kind
+  (darker for sand with cohesion: wet sand);
 - bounds: the particles' extent (0.5th to 99.5th percentile over the frames, so a few strays
   do not shrink the view), one view for all frames;
 - boxes: the scene's box boundaries, drawn as the pan, floor or tank they are.
@@ -24,6 +25,7 @@ KIND_COLOURS = {  # what a viewer expects each kind to look like
     "plastic": (0.95, 0.8, 0.4),
     "granular": (0.76, 0.62, 0.42),
 }
+WET_SAND = (0.26, 0.18, 0.1)  # a granular material with cohesion: sand held by its water
 
 
 def main():
@@ -47,8 +49,11 @@ def main():
     elif "concentration" in fields and len(names) > 1:
         args += ["--look", "volume", "--colour", f"concentration_{names[1].strip()}"]
     else:
-        args += ["--look", "surface", "--surface-colour",
-                 *(f"{c:g}" for c in KIND_COLOURS.get(materials[0]["kind"], (0.5, 0.5, 0.5)))]
+        first = materials[0]
+        colour = KIND_COLOURS.get(first["kind"], (0.5, 0.5, 0.5))
+        if first["kind"] == "granular" and first.get("cohesion", 0) > 0:
+            colour = WET_SAND
+        args += ["--look", "surface", "--surface-colour", *(f"{c:g}" for c in colour)]
     for b in scene.get("boundaries", []):
         if b.get("shape") == "box":
             args += ["--box", *(f"{v:g}" for v in (*b["min"], *b["max"])), b.get("mode", "container")]
