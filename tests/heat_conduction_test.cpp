@@ -128,8 +128,9 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
     CHECK(std::fabs(r.energyChange) < 1e-6);
     // Error against run time (--full): the same bar, 0.14 m across, and time at 2 cm, 1 cm and
     // 5 mm (7, 14 and 28 particles across). The error converges: what is left at the bar's
-    // spacing is the free surface's, whose first two layers conduct along it at about 60 %
-    // (their neighbours outside are missing), a share of the cross-section that halves with dx.
+    // spacing is the free surface's, whose outer layer conducts along it at 77 % of the bulk
+    // (the lattice sum of the Brookshaw weights without the neighbours outside, H = 2.6
+    // spacings), a share of the cross-section that halves with dx.
     if (test::fullValidation()) {
         double coarser = 1e30;
         for (const double dx : {0.02, 0.01, 0.005}) {
