@@ -26,7 +26,7 @@ struct CantileverResult {
 
 CantileverResult runCantilever(int across, double cfl = 0.4) {
     const auto start = std::chrono::steady_clock::now();
-    const double L = 0.2, h = 0.02, E = 2e6, nu = 0.3, rho = 1000.0, dx = h / across;
+    const double L = 0.2, h = 0.02, E = 2e6, rho = 1000.0, dx = h / across;
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "cantilever",
       "simulation": {"fps": 100, "frames": 1, "gravity": [0, 0, 0]},

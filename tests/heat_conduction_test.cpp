@@ -141,6 +141,7 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
             CHECK(s.worstError < coarser);
             coarser = s.worstError;
         }
+        CHECK(coarser < 1.6);  // the finest rung holds the CI case's bound (measured 0.77 K)
     }
 }
 
