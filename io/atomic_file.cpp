@@ -40,7 +40,7 @@ void writeFileAtomically(const std::string& path, const std::string& what, const
     fs::rename(tmp, path, ec);
     if (ec) {
         fs::remove(tmp, ec);
-        throw Error(ErrorKind::IoError, path + ": cannot rename the finished " + what + " into place: " + ec.message());
+        throw Error(ErrorKind::IoError, path + ": cannot move " + what + " into place from its temporary file: " + ec.message());
     }
 }
 
