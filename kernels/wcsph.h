@@ -33,6 +33,8 @@ struct WcsphMaterial {
                                 // their pressure force and continuity from kernels/solid_operators.h
     int changesPhase;           // 1: a solid that melts or sets (phase_change): its liquid share
                                 // 1 - eta takes the viscosity and none of the tension
+    int coulombOnNormalPush;    // 1: a solid, whose Coulomb limit against walls takes only their push
+                                // along the walls' normal, where it presses (computeFluidAcceleration)
 };
 
 /// Particle i's constants: its material's, or with concentrations (23) the mixtures of rest
@@ -227,6 +229,10 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// Pairs within one solid material leave out the pressure term: it is part of the total stress
 /// that the stress module's force carries (kernels/solid_operators.h).
 /// Coulomb friction against walls (wallFriction) takes the walls' pressure terms as their push.
+/// A solid's limit takes the push's component along the walls' geometric normal
+/// n = -sum_b V_b grad W_ib, and only where it presses: the push also has a tangential share,
+/// the walls standing in for the body's missing half of the pressure gradient (Adami et al.
+/// 2012), which is no normal load.
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -258,7 +264,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc += (a.mass[j] / rhoj * nu * dot(xij, grad) / (r2 + 0.01f * h * h)) * vij;
     });
     if (a.boundary.count > 0) {
-        Vec3 push{0.0f, 0.0f, 0.0f};
+        Vec3 push{0.0f, 0.0f, 0.0f}, normal{0.0f, 0.0f, 0.0f};
         float mu = 0.0f;
         // A solid with the fit takes the walls' push, and its friction, from its stress
         // (solid_operators.h); only the walls' artificial viscosity is left to this pass.
@@ -274,12 +280,15 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc -= (scale * Pi) * grad;
             if (pushes) {
                 push -= (scale * (pri + a.boundary.pressure[b] / (rhob * rhob))) * grad;
+                normal -= a.boundary.volume[b] * grad;
                 mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
             }
         });
         if (pushes) {
             acc += push;
-            acc += wallFriction(push, vi, mu, a.dt);
+            const float n2 = dot(normal, normal), pressing = n2 > 0.0f ? dot(push, normal) / n2 : 0.0f;
+            if (!mi.coulombOnNormalPush) acc += wallFriction(push, vi, mu, a.dt);
+            else if (pressing > 0.0f) acc += wallFriction(pressing * normal, vi, mu, a.dt);
         }
     }
     a.acceleration[i] = acc;

@@ -69,6 +69,7 @@ void deriveMaterialConstants(SimulationSetup& s, float deltaSph) {
         }
         f.restDensity = float(rho0);
         f.eosExponent = liquid ? 7 : 1;
+        f.coulombOnNormalPush = liquid ? 0 : 1;
         const double c0 = v.number("speed_of_sound");
         f.soundSpeed = c0 > 0.0 ? float(c0) : liquid ? weaklyCompressibleSoundSpeed(expected) : bulkSpeed;
         solid.waveSpeed = pWaveSpeed(f.soundSpeed, solid.shearModulus, f.restDensity);

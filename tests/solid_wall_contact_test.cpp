@@ -133,11 +133,11 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
                            << expected);
             // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, the quadratic
             // fit within 10 % (measured -0.6 %; the normal force breathes with the block's vertical
-            // oscillation from its release). The SPH sums within 35 % (measured +29 %): their
-            // walls' push on a particle also carries its own pressure term, which the particle's
-            // one-sided neighbourhood cancels, and Coulomb's limit sees the sum of both.
+            // oscillation from its release). The SPH sums within 20 % (measured +18 %; +29 % while
+            // Coulomb's limit took the walls' whole push, its tangential share included): the rest
+            // is that share itself, which slows the block (README, Solids).
             const bool fit = std::string(operators) == "quadratic_fit";
-            CHECK(std::fabs(slowed - expected) < std::max((fit ? 0.1 : 0.35) * expected, 0.01));
+            CHECK(std::fabs(slowed - expected) < std::max((fit ? 0.1 : 0.2) * expected, 0.01));
         }
     }
 }
