@@ -2,7 +2,7 @@
 # Stability on stiff and extreme settings: runs small scenes at the ends of each parameter's range
 # (Young's modulus from a gel to steel, Poisson's ratio to 0.499, friction angle and cohesion of
 # sand, a density ratio of 10 between liquids in contact, a 20 m/s impact, fast spin, spacings
-# from twice to half the base's), each under a time limit, and judges each run:
+# from twice to a quarter of the base's), each under a time limit, and judges each run:
 #   - exit 0: its energy (kinetic + gravitational + elastic, run.json) never rises more than 5 %
 #     of the energy it started with above the floor (the walls are static: they do no work), and
 #     no particle centre ever lies below the floor's face;
@@ -71,6 +71,7 @@ cases=(
   "spin_60radps|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20]"
   "spacing_2x|cube|simulation.particle_spacing=0.02"
   "spacing_half|cube|simulation.particle_spacing=0.005"
+  "spacing_quarter|cube|simulation.particle_spacing=0.0025"
   "phi_15|sand|materials.sand.friction_angle=15"
   "phi_50|sand|materials.sand.friction_angle=50"
   "cohesion_1e4|sand|materials.sand.cohesion=1e4"
