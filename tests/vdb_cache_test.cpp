@@ -134,7 +134,7 @@ TEST_CASE("a z-up grid turns the scene's +y onto +z", "[io][vdb]") {
     options.zUp = true;
     options.velocity = true;
     const std::shared_ptr<VdbFrame> grids = buildVdbFrame(block(dx), sampler, kernel.H, options);
-    // Its own folder: ctest runs test cases in parallel, and the block test empties its own.
+    // Its own folder: ctest runs test cases in parallel, and the block test empties the one it uses.
     const fs::path dir = fs::temp_directory_path() / "mmsim_vdb_test_zup";
     fs::create_directories(dir);
     const std::string path = (dir / "zup.vdb").string();
