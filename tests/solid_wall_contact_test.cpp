@@ -141,3 +141,18 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
         }
     }
 }
+
+TEST_CASE("defect: the elastic jelly at 4 mm survives its corner impact with artificial stress", "[.defect]") {
+    // configs/jelly.json's elastic jelly alone, with the artificial stress its comment turns off:
+    // the open defect of the `sph` operators' artificial stress (README, Solids, has where it
+    // stops and what was tried). Hidden until it passes; 4 min on 2 threads.
+    const Scene scene = test::loadConfig(
+        "jelly.json", {R"(sources=[{"shape": "box", "min": [0.05, 0.15, 0.05], "max": [0.15, 0.25, 0.15],
+                                    "material": "elastic_jelly", "rotation": [0, 0, 20]}])",
+                       "materials.elastic_jelly.artificial_stress=0.3"});
+    Simulation sim(buildSetup(scene, test::backend()));
+    sim.initialize();
+    REQUIRE_NOTHROW(sim.advanceTo(0.35));
+    // It rebounds whole: every centre above the floor.
+    CHECK(lowestHeight(sim) > 0.0);
+}
