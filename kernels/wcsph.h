@@ -280,7 +280,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc -= (scale * Pi) * grad;
             if (pushes) {
                 push -= (scale * (pri + a.boundary.pressure[b] / (rhob * rhob))) * grad;
-                normal -= a.boundary.volume[b] * grad;
+                if (mi.coulombOnNormalPush) normal -= a.boundary.volume[b] * grad;
                 mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
             }
         });
