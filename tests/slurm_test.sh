@@ -85,11 +85,21 @@ sbatch_wedges() {  # sbatch_wedges OUT [sbatch options] -- prints the array job'
   (cd "$work" && sbatch --parsable --cpus-per-task=1 "$@" "$src/scripts/slurm_wedges.sbatch" "$scene" "$out" "${coarse[@]}")
 }
 field() { scontrol show job "$1" 2>/dev/null | grep -o "$2=[^ ]*" | head -1 | cut -d= -f2; }
-wait_done() {  # wait_done JOB SECONDS: until the job is neither pending nor running
-  local s
+# wait_done JOB SECONDS: until the job has ended for good. A requeue passes through states
+# that look final for a moment, so an end state counts once it has held for 5 s; the states
+# seen go into $states for the messages.
+wait_done() {
+  local s held=0
+  states=""
   for _ in $(seq "$2"); do
     s=$(field "$1" JobState)
-    case $s in PENDING|RUNNING|COMPLETING|REQUEUED|CONFIGURING|"") sleep 1 ;; *) return 0 ;; esac
+    [ "$s" = "${states##* }" ] || states="$states $s"
+    case $s in
+      COMPLETED|CANCELLED|FAILED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY|BOOT_FAIL|DEADLINE|PREEMPTED)
+        held=$((held + 1)); [ $held -ge 5 ] && return 0 ;;
+      *) held=0 ;;
+    esac
+    sleep 1
   done
   return 1
 }
@@ -132,9 +142,10 @@ if wait_done "${limited}_1" 900; then
   restarts=$(field "${limited}_1" Restarts)
   log=$work/mmsim-wedge-${limited}_1.log
   if [ "$(field "${limited}_1" JobState)" = COMPLETED ] && [ "${restarts:-0}" -ge 1 ] && grep -q "requeued" "$log"; then
-    ok "time limit: requeued $restarts times, completed"
+    ok "time limit: requeued $restarts times, completed (states seen:$states)"
   else
-    fail "time limit: state $(field "${limited}_1" JobState), restarts '$restarts'"; tail -5 "$log"
+    fail "time limit: state $(field "${limited}_1" JobState), restarts '$restarts', states seen:$states"; tail -5 "$log"
+    grep -iE "requeue|time limit|not responding" "$work/slurmctld.log" | tail -8
   fi
   n=$(same_frames "$work/limited/sand_column_a0.9_wedge1" "$work/reference") && [ "$n" -eq 5 ] &&
     ok "time limit: all $n frames byte-identical to the uninterrupted run" || fail "time limit: frames differ from the uninterrupted run ($n)"
@@ -145,7 +156,7 @@ if wait_done "${limited}_1" 900; then
   [ "$took" -lt $((reference_s * 3 / 2 + 15 * ${restarts:-0} + 30)) ] &&
     ok "time limit: $took s in all against $reference_s s uninterrupted" || fail "time limit: $took s in all against $reference_s s uninterrupted"
 else
-  fail "time-limited task did not finish in 900 s"; tail -5 "$work/mmsim-wedge-${limited}_1.log"
+  fail "time-limited task did not finish in 900 s, states seen:$states"; tail -5 "$work/mmsim-wedge-${limited}_1.log"
 fi
 
 # --- scancel: cancelled for good, frames intact
@@ -154,13 +165,13 @@ dir=$work/cancelled/sand_column_a0.9_wedge1
 for _ in $(seq 300); do [ -f "$dir/sand_column_a0.9.0001.h5" ] && break; sleep 1; done
 scancel "${cancelled}_1"
 wait_done "${cancelled}_1" 60
-sleep 8   # past the moment a requeue would have brought it back
+sleep 3   # with wait_done's 5 s, past the moment a requeue would have brought it back
 state=$(field "${cancelled}_1" JobState)
 restarts=$(field "${cancelled}_1" Restarts)
 if [ "$state" = CANCELLED ] && [ "${restarts:-0}" -eq 0 ]; then
   ok "scancel: cancelled, not requeued"
 else
-  fail "scancel: state $state, restarts '$restarts'"
+  fail "scancel: state $state, restarts '$restarts', states seen:$states"
 fi
 n=$(same_frames "$dir" "$work/reference") && [ "$n" -ge 2 ] && [ "$n" -lt 5 ] &&
   ok "scancel: the $n frames written before it byte-identical to the uninterrupted run" || fail "scancel: frames ($n)"
