@@ -34,6 +34,9 @@ MM_INLINE Vec3& operator-=(Vec3& a, Vec3 b) {
     a.z -= b.z;
     return a;
 }
+/// Component k (0, 1, 2) of a, for loops over the axes.
+MM_INLINE float& at(Vec3& a, int k) { return k == 0 ? a.x : k == 1 ? a.y : a.z; }
+MM_INLINE float at(const Vec3& a, int k) { return k == 0 ? a.x : k == 1 ? a.y : a.z; }
 MM_INLINE float dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 MM_INLINE float length(Vec3 a) { return sqrtf(dot(a, a)); }
 /// False for NaN and +-inf (no <cmath> macro games, same on both compilers).

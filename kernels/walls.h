@@ -2,6 +2,7 @@
 // Static boundary particles as the kernels see them (sampled walls, floors and boxes), and
 // Coulomb friction against them.
 #include "kernels/neighbour_grid.h"
+#include <cstdio>
 
 namespace mmsim {
 
@@ -30,6 +31,48 @@ MM_INLINE Vec3 wallFriction(Vec3 push, Vec3 velocity, float mu, float dt) {
     if (!(speed > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
     const float limit = mu * pushLength, stop = speed / dt;
     return (-(limit < stop ? limit : stop) / speed) * vt;
+}
+
+/// Keeps a particle's centre out of the walls: a wall is the union of its particles' lattice
+/// cells (cubes of side `spacing`, which tile a sampled box exactly). A centre inside a cell
+/// goes out through the nearest of the cell's faces that no other wall cell covers, onto it,
+/// and loses its velocity into the wall: an inelastic contact for the few particles that the
+/// walls' pressure (Adami et al. 2012) did not stop in time. A cell with no open face (deep
+/// inside a wall) keeps its particle: it has no near way out.
+MM_INLINE void keepOutOfWalls(int i, Vec3* position, Vec3* velocity, const BoundaryView& walls, float spacing) {
+    const float half = 0.5f * spacing;
+    for (int pass = 0; pass < 2; ++pass) {  // the second for a centre left on an edge by rounding
+        const Vec3 x = position[i];
+        bool inside = false;
+        Vec3 c{0.0f, 0.0f, 0.0f};
+        forEachNeighbour(walls.grid, walls.position, x, 0.75f * spacing * spacing, [&](uint32_t b, Vec3 xb, float) {
+            if (!inside && fabsf(xb.x) < half && fabsf(xb.y) < half && fabsf(xb.z) < half) {
+                inside = true;
+                c = walls.position[b];
+            }
+        });
+        if (!inside) return;
+        // Faces covered by a neighbouring cell, bit 2k for -axis k, 2k + 1 for +axis k.
+        int covered = 0;
+        forEachNeighbour(walls.grid, walls.position, c, 1.21f * spacing * spacing, [&](uint32_t, Vec3 d, float r2) {
+            if (r2 < 0.81f * spacing * spacing) return;  // c itself (or a duplicate)
+            for (int k = 0; k < 3; ++k)
+                if (fabsf(at(d, k)) > 0.9f * spacing && r2 - at(d, k) * at(d, k) < 0.01f * spacing * spacing)
+                    covered |= 1 << (2 * k + (at(d, k) < 0.0f ? 1 : 0));  // d = c - x_b: the cell is on the other side
+        });
+        int axis = -1;
+        float side = 0.0f, nearest = 2.0f * spacing;
+        for (int k = 0; k < 3; ++k)
+            for (int s = 0; s < 2; ++s) {
+                if (covered & (1 << (2 * k + s))) continue;
+                const float outward = s ? 1.0f : -1.0f, depth = half - outward * (at(x, k) - at(c, k));
+                if (depth < nearest) nearest = depth, axis = k, side = outward;
+            }
+        if (axis < 0) return;
+        // Just outside the face, so that the next pass finds this cell no more.
+        at(position[i], axis) = at(c, axis) + side * (half + 1e-4f * spacing);
+        if (at(velocity[i], axis) * side < 0.0f) at(velocity[i], axis) = 0.0f;
+    }
 }
 
 }  // namespace mmsim

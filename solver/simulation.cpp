@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "kernels/integrate.h"
+#include "kernels/walls.h"
 #include "solver/errors.h"
 #include "solver/launch.h"
 
@@ -19,6 +20,7 @@ Simulation::Simulation(const SimulationSetup& s)
       boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), restDensity_(s.backend, 0),
       speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
+    wallSpacing_ = s.particleSpacing;
     std::vector<float> restDensity;
     for (const WcsphMaterial& m : s.materials) {
         maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
@@ -246,9 +248,12 @@ void Simulation::step(float dt) {
     Vec3* v = particles_.get<Vec3>(field::velocity);
     const Vec3* a = particles_.get<Vec3>(field::acceleration);
     Vec3* x = particles_.get<Vec3>(field::position);
+    const BoundaryView boundary = context(dt).boundary;
+    const float wallSpacing = boundary.count > 0 ? wallSpacing_ : 0.0f;
     parallelFor(backend_, "kick_drift", n, MM_DEVICE_LAMBDA(int i) {
         halfKick(i, v, a, dt);
         drift(i, x, v, dt);
+        if (wallSpacing > 0.0f) keepOutOfWalls(i, x, v, boundary, wallSpacing);
     });
     grid_.sortAndBuild(particles_);
     StepContext ctx = context(dt);

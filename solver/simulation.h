@@ -127,6 +127,7 @@ private:
     Vec3 gravity_;
     TimeStepLimits limits_;
     float maxSignalSpeed_ = 0.0f;
+    float wallSpacing_ = 0.0f;  // the walls' lattice spacing (keepOutOfWalls); 0 keeps no guard
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<ActiveModule> modules_;

@@ -142,6 +142,35 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
     }
 }
 
+TEST_CASE("an elastic cube thrown onto the floor at 20 m/s keeps every centre out of it", "[validation][solid][wall]") {
+    // The stability sweep's impact case (scripts/stability_sweep.sh) on the `sph` operators: at
+    // 20 m/s the walls' pressure alone let centres 0.64 spacings into the floor; the walls'
+    // cells now keep them out (keepOutOfWalls, kernels/walls.h).
+    nlohmann::json j = nlohmann::json::parse(R"({
+      "name": "thrown_cube",
+      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 5},
+      "materials": {"body": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e5, "poisson_ratio": 0.3}},
+      "sources": [{"shape": "box", "min": [-0.05, 0.01, -0.05], "max": [0.05, 0.11, 0.05], "material": "body",
+                   "velocity": [0, -20, 0]}],
+      "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.15, -0.03, -0.15], "max": [0.15, 0, 0.15],
+                      "friction": 0.3}]
+    })");
+    Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
+    sim.initialize();
+    const double start = sim.energy().total();
+    double lowest = 1e30, most = start;
+    for (int k = 1; k <= 50; ++k) {  // every millisecond to t = 0.05 s, through the impact
+        sim.advanceTo(0.001 * k);
+        lowest = std::min(lowest, lowestHeight(sim));
+        most = std::max(most, sim.energy().total());
+    }
+    MMSIM_MEASURED("lowest centre " << lowest << " m; largest energy " << most << " J of " << start << " J at the start");
+    CHECK(lowest >= 0.0);
+    // The impact takes energy and the walls do no work: never more than at the start (to 1e-3,
+    // the float sums of some 1,000 particles' energies).
+    CHECK(most <= start * (1.0 + 1e-3));
+}
+
 TEST_CASE("defect: the elastic jelly at 4 mm survives its corner impact with artificial stress", "[.defect]") {
     // configs/jelly.json's elastic jelly alone, with the artificial stress its comment turns off:
     // the open defect of the `sph` operators' artificial stress (README, Solids, has where it

@@ -1,0 +1,69 @@
+// keepOutOfWalls (kernels/walls.h) on a wall block of 5 x 3 x 5 lattice cells of spacing 1,
+// x and z in [0, 5], y in [-3, 0]: a centre inside a cell leaves through the nearest face that
+// no other cell covers and loses its velocity into the wall; others are left as they are.
+#include <catch2/catch.hpp>
+
+#include "kernels/walls.h"
+#include "tests/neighbour_probe.h"
+
+using namespace mmsim;
+
+namespace {
+
+struct Moved {
+    Vec3 x, v;
+};
+
+Moved afterGuard(Vec3 x, Vec3 v) {
+    std::vector<Vec3> cells;
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 3; ++j)
+            for (int k = 0; k < 5; ++k) cells.push_back(Vec3{i + 0.5f, j - 2.5f, k + 0.5f});
+    ParticleStore store = test::storeOfPoints(Backend::Cpu, cells);
+    NeighbourGrid grid(Backend::Cpu, Vec3{-2.0f, -5.0f, -2.0f}, Vec3{7.0f, 3.0f, 7.0f}, 1.5f);
+    grid.sortAndBuild(store);
+    BoundaryView walls{};
+    walls.position = store.get<Vec3>(field::position);
+    walls.grid = grid.view();
+    walls.count = int(cells.size());
+    keepOutOfWalls(0, &x, &v, walls, 1.0f);
+    return Moved{x, v};
+}
+
+void checkClose(Vec3 got, Vec3 want) {
+    CHECK(got.x == Approx(want.x).margin(1e-6));
+    CHECK(got.y == Approx(want.y).margin(1e-6));
+    CHECK(got.z == Approx(want.z).margin(1e-6));
+}
+
+}  // namespace
+
+TEST_CASE("a centre inside a wall leaves through its cell's nearest open face", "[unit][wall]") {
+    // Under the top face: up onto it, the downward velocity gone, the tangential kept.
+    Moved m = afterGuard(Vec3{1.3f, -0.1f, 2.6f}, Vec3{0.5f, -2.0f, 0.3f});
+    checkClose(m.x, Vec3{1.3f, 1e-4f, 2.6f});
+    checkClose(m.v, Vec3{0.5f, 0.0f, 0.3f});
+    // Moving out already: the velocity is kept.
+    m = afterGuard(Vec3{1.3f, -0.1f, 2.6f}, Vec3{0.0f, 1.0f, 0.0f});
+    checkClose(m.v, Vec3{0.0f, 1.0f, 0.0f});
+    // Just inside the side face, deep under the top: out through the side.
+    m = afterGuard(Vec3{0.05f, -0.7f, 1.5f}, Vec3{2.0f, -1.0f, 0.0f});
+    checkClose(m.x, Vec3{-1e-4f, -0.7f, 1.5f});
+    checkClose(m.v, Vec3{0.0f, -1.0f, 0.0f});
+    // In an edge cell nearer the top than the side: up.
+    m = afterGuard(Vec3{0.05f, -0.03f, 0.5f}, Vec3{0.0f, 0.0f, 0.0f});
+    checkClose(m.x, Vec3{0.05f, 1e-4f, 0.5f});
+    // Under a face covered by the next cell (y = -1 between layers): not out that way.
+    m = afterGuard(Vec3{2.5f, -1.02f, 4.9f}, Vec3{0.0f, 0.0f, 0.0f});
+    checkClose(m.x, Vec3{2.5f, -1.02f, 5.0f + 1e-4f});
+}
+
+TEST_CASE("a centre outside the walls, or deep inside them, is left alone", "[unit][wall]") {
+    Moved m = afterGuard(Vec3{1.0f, 0.2f, 1.0f}, Vec3{0.0f, -3.0f, 0.0f});
+    checkClose(m.x, Vec3{1.0f, 0.2f, 1.0f});
+    checkClose(m.v, Vec3{0.0f, -3.0f, 0.0f});
+    // The cell at (2.5, -1.5, 2.5) has all six faces covered.
+    m = afterGuard(Vec3{2.4f, -1.5f, 2.6f}, Vec3{0.0f, -3.0f, 0.0f});
+    checkClose(m.x, Vec3{2.4f, -1.5f, 2.6f});
+    checkClose(m.v, Vec3{0.0f, -3.0f, 0.0f});
+}
