@@ -256,8 +256,14 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         const float c = 0.5f * (mi.soundSpeed + mj.soundSpeed);
         const float Pi = artificialViscosity(alpha, c, 0.5f * (rhoi + rhoj), h, vij, xij, r2);
         // A solid's own pairs carry their pressure in the total stress (solid_operators.h).
-        const bool solidPair = mi.quadraticFitPairs && a.material[j] == a.material[i];
-        const float pressureTerm = solidPair ? 0.0f : pri + a.pressure[j] / (rhoj * rhoj);
+        // Pairs of two materials take (p_i + p_j) / (rho_i rho_j), which conserves momentum
+        // as well and does not weigh the light side's pressure by the density ratio
+        // (Colagrossi & Landrini 2003).
+        const bool sameMaterial = a.material[j] == a.material[i];
+        const bool solidPair = mi.quadraticFitPairs && sameMaterial;
+        const float pressureTerm = solidPair      ? 0.0f
+                                   : sameMaterial ? pri + a.pressure[j] / (rhoj * rhoj)
+                                                  : (pi + a.pressure[j]) / (rhoi * rhoj);
         acc -= (a.mass[j] * (pressureTerm + Pi)) * grad;
         const float nu = nui + viscosityOf(mj, a.solidFraction, j);
         if (nu > 0.0f)

@@ -1,6 +1,7 @@
 #include "modules/concentration_module.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 
@@ -144,12 +145,19 @@ ModuleSpec concentrationModuleSpec() {
                 ci[s.material[i]] = 1.0f;
                 continue;
             }
-            float rho = 0.0f;
-            for (std::size_t k = 0; k < M; ++k) rho += (ci[k] = given[k]) * s.materials[k].restDensity;
-            // The sampled mass and density are the own material's; a mixture's are rho_mix / rho0 of them.
-            const float scale = rho / s.materials[s.material[i]].restDensity;
+            float rho = 0.0f, B = 0.0f;
+            for (std::size_t k = 0; k < M; ++k) {
+                rho += (ci[k] = given[k]) * s.materials[k].restDensity;
+                B += given[k] * s.materials[k].taitStiffness;
+            }
+            // The sampled mass is the own material's: a mixture's is rho_mix / rho0 of it. The
+            // sampled density holds the own material's hydrostatic start (or rest): the mixture
+            // starts at rho_mix / rho0 times that pressure, through its own Tait stiffness.
+            const WcsphMaterial& own = s.materials[s.material[i]];
+            const float scale = rho / own.restDensity;
+            const float pressure = scale * own.taitStiffness * (std::pow(density[i] / own.restDensity, float(own.eosExponent)) - 1.0f);
             mass[i] *= scale;
-            density[i] *= scale;
+            density[i] = rho * std::pow(1.0f + pressure / B, 1.0f / float(own.eosExponent));
         }
         p.uploadFloats(field::concentration, c);
         p.uploadFloats(field::mass, mass);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "kernels/elastoplastic.h"
 #include "kernels/wcsph.h"
@@ -34,6 +35,7 @@ void deriveMaterialConstants(SimulationSetup& s, float deltaSph) {
     s.solids.clear();
     s.maxSignalSpeed = 0.0f;
     const float expected = largestExpectedSpeed(s);
+    std::vector<std::size_t> ownSpeed;  // liquids whose c0 is the default's
 
     for (std::size_t k = 0; k < s.materialValues.size(); ++k) {
         const ParameterValues& v = s.materialValues[k];
@@ -85,6 +87,19 @@ void deriveMaterialConstants(SimulationSetup& s, float deltaSph) {
         f.changesPhase = !liquid && v.has("phase_mobility") && v.number("phase_mobility") > 0.0 ? 1 : 0;
         s.materials.push_back(f);
         s.solids.push_back(solid);
+        if (liquid && !(c0 > 0.0)) ownSpeed.push_back(k);
+    }
+    // Liquids of different densities share the stiffest one's B (Colagrossi & Landrini 2003):
+    // a light liquid under a heavy one is then compressed as little as the heavy one by the
+    // same pressure, not the density ratio times more.
+    float stiffest = 0.0f;
+    for (std::size_t k : ownSpeed) stiffest = std::max(stiffest, s.materials[k].taitStiffness);
+    for (std::size_t k : ownSpeed) {
+        WcsphMaterial& f = s.materials[k];
+        f.taitStiffness = stiffest;
+        f.soundSpeed = std::sqrt(float(f.eosExponent) * stiffest / f.restDensity);
+        s.solids[k].waveSpeed = f.soundSpeed;
+        s.maxSignalSpeed = std::max(s.maxSignalSpeed, f.soundSpeed);
     }
 }
 

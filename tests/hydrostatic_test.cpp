@@ -97,3 +97,59 @@ TEST_CASE("study: hydrostatic tank pressure", "[.study]") {
                               r.run);
         }
 }
+
+namespace {
+
+/// Two liquids of 100 and 1000 kg/m^3 in layers 5 cm deep in a closed tank (the stability
+/// sweep's liquids case), `heavyOnTop` or not.
+Scene layeredLiquids(bool heavyOnTop) {
+    nlohmann::json j = nlohmann::json::parse(R"({
+      "name": "layers",
+      "simulation": {"particle_spacing": 0.01, "fps": 50, "frames": 10},
+      "materials": {"light": {"kind": "fluid", "density": 100, "artificial_viscosity": 0.1},
+                    "heavy": {"kind": "fluid", "density": 1000, "artificial_viscosity": 0.1}},
+      "boundaries": [{"shape": "box", "mode": "container", "min": [0, 0, 0], "max": [0.1, 0.15, 0.05]}]
+    })");
+    const char* lower = heavyOnTop ? "light" : "heavy";
+    const char* upper = heavyOnTop ? "heavy" : "light";
+    j["sources"] = {{{"shape", "box"}, {"min", {0, 0, 0}}, {"max", {0.1, 0.05, 0.05}}, {"material", lower}},
+                    {{"shape", "box"}, {"min", {0, 0.05, 0}}, {"max", {0.1, 0.1, 0.05}}, {"material", upper}}};
+    return parseScene(j);
+}
+
+/// The largest |rho / rho0 - 1| of any particle, each against its own material's rest density.
+double largestCompression(const Simulation& sim, const SimulationSetup& setup) {
+    const std::vector<float> rho = sim.particles().downloadFloats(field::density);
+    const std::vector<uint32_t> material = sim.particles().downloadWords(field::material);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < rho.size(); ++i)
+        worst = std::max(worst, std::fabs(rho[i] / setup.materials[material[i]].restDensity - 1.0));
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("liquids of density ratio 10 share one stiffness: layered either way, each is compressed as little",
+          "[validation][hydrostatic]") {
+    for (const bool heavyOnTop : {false, true}) {
+        const SimulationSetup setup = buildSetup(layeredLiquids(heavyOnTop), Backend::Cpu);
+        Simulation sim(setup);
+        sim.initialize();
+        const double start = sim.energy().total();
+        double most = start, compression = 0.0;
+        for (int k = 1; k <= 20; ++k) {  // every 10 ms to 0.2 s
+            REQUIRE_NOTHROW(sim.advanceTo(0.01 * k));
+            most = std::max(most, sim.energy().total());
+            compression = std::max(compression, largestCompression(sim, setup));
+        }
+        MMSIM_MEASURED((heavyOnTop ? "heavy on top" : "light on top") << ": largest compression " << compression
+                                                                   << ", largest energy " << most << " J of " << start);
+        // The heavy layer loads the light one with rho g h = 490 Pa. With its own c0 = 10 u_max
+        // the light liquid takes that at 2 % compression (and the pressure force in m_j p / rho^2
+        // made the heavy-on-top case explode at t = 0.044 s); with the heavy one's B, 0.2 %
+        // (measured 0.37 and 0.35 %, with the ringing of the release).
+        CHECK(compression < 0.01);
+        // The walls do no work: the energy never rises above the start (1e-3: float sums).
+        CHECK(most <= start + 1e-3 * std::fabs(start));
+    }
+}
