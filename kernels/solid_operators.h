@@ -69,6 +69,13 @@ constexpr float kCubicSplineSecondMoment = 0.3f;
 /// at the default cfl 0.4 the factor 4 takes 0.8 of that.
 constexpr float kSolidWaveStepFactor = 4.0f;
 
+/// The artificial stress follows the stress weighed by f^4 (or f^4 - 1), so where a pair in
+/// tension closes in it stiffens the body by about 1 + eps f^4, and its waves run at
+/// c_P sqrt(1 + eps max_j f_ij^4): the rate c / h the time step takes, as the CFL bound does.
+MM_INLINE float artificialStressRate(const SolidMaterial& m, float closestWeight, const KernelParams& k) {
+    return m.waveSpeed * sqrtf(1.0f + m.artificialStress * closestWeight) * (2.0f * k.invH);
+}
+
 MM_INLINE void quadraticBasis(Vec3 d, float P[9]) {
     P[0] = d.x, P[1] = d.y, P[2] = d.z;
     P[3] = d.x * d.x, P[4] = d.y * d.y, P[5] = d.z * d.z;
@@ -301,6 +308,7 @@ struct SolidForceArgs {
     const Vec3* velocity; // for the walls' friction
     float dt;             // the step the accelerations will be applied over (0 at the initial state)
     Vec3* acceleration;   // in/out: the solid's internal force is added
+    float* artificialRate;  // out: artificialStressRate (1/s), for the time step; null without artificial stress
 };
 
 /// a_i += (1 / rho_i) sum_j V_j W_ij [T_i P(d_ij) - T_j P(d_ji)]
@@ -314,10 +322,17 @@ struct SolidForceArgs {
 /// and 0 otherwise, it repels a pair that closes in as strongly, and leaves the lattice alone.
 MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     const uint32_t mi = a.material[i];
-    if (a.solids[mi].model == SolidModel::None) return;
-    if (!a.solids[mi].quadraticFit) {
+    if (a.solids[mi].model == SolidModel::None) {
+        if (a.artificialRate) a.artificialRate[i] = 0.0f;
+        return;
+    }
+    float closest = 0.0f;  // the largest weight of the artificial stress on a pair in tension
+    const SolidMaterial& m = a.solids[mi];
+    if (!m.quadraticFit) {
         a.acceleration[i] += sphStressDivergence(i, a.position, a.mass, a.density, a.material, a.solidFraction,
-                                                 a.stress, a.artificial, a.grid, a.kernel, a.spacingKernel);
+                                                 a.stress, a.artificial, a.grid, a.kernel, a.spacingKernel,
+                                                 a.artificialRate ? &closest : nullptr);
+        if (a.artificialRate) a.artificialRate[i] = artificialStressRate(m, closest, a.kernel);
         return;
     }
     const Vec3 xi = a.position[i];
@@ -341,8 +356,13 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
         }
         stressForce += (a.mass[j] / a.density[j] * W) * Vec3{f[0], f[1], f[2]};
         const float q = W * a.spacingKernel, q4 = q * q * q * q;
-        if (q4 > 1.0f) acc += (a.mass[j] * (q4 - 1.0f)) * mul(Ri + a.artificial[j], cubicGradW(a.kernel, xij, r));
+        if (q4 > 1.0f) {
+            const SymTensor R = Ri + a.artificial[j];
+            acc += (a.mass[j] * (q4 - 1.0f)) * mul(R, cubicGradW(a.kernel, xij, r));
+            if (q4 - 1.0f > closest && ddot(R, R) > 0.0f) closest = q4 - 1.0f;
+        }
     });
+    if (a.artificialRate) a.artificialRate[i] = artificialStressRate(m, closest, a.kernel);
     // Walls: the adjoint of their ghost velocities in the fit (wallGhostVelocityOffset), which
     // depend on u_i through -2 (u_i . n) n, so the force is 2 n (n . sigma_i sum_b w_ib): a
     // push along the normal only, of the body's stress across the contact.

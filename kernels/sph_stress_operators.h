@@ -59,7 +59,7 @@ MM_INLINE Mat3 sphVelocityGradient(int i, const Vec3* position, const Vec3* velo
 MM_INLINE Vec3 sphStressDivergence(int i, const Vec3* position, const float* mass, const float* density,
                                    const uint32_t* material, const float* solidFraction, const SymTensor* stress,
                                    const SymTensor* artificial, const GridView& grid, const KernelParams& kernel,
-                                   float spacingKernel) {
+                                   float spacingKernel, float* closestWeight = nullptr) {
     const uint32_t mi = material[i];
     const Vec3 xi = position[i];
     const float rhoi = density[i];
@@ -67,6 +67,7 @@ MM_INLINE Vec3 sphStressDivergence(int i, const Vec3* position, const float* mas
     const SymTensor si = (etai / (rhoi * rhoi)) * stress[i];
     const SymTensor Ri = etai * artificial[i];
     Vec3 acc{0.0f, 0.0f, 0.0f};
+    float closest = 0.0f;
     forEachNeighbour(grid, position, xi, kernel.H * kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || material[j] != mi) return;
         const float r = sqrtf(r2);
@@ -75,9 +76,12 @@ MM_INLINE Vec3 sphStressDivergence(int i, const Vec3* position, const float* mas
         SymTensor t = si + (etaj / (rhoj * rhoj)) * stress[j];
         const float f = cubicW(kernel, r) * spacingKernel;
         const float f2 = f * f;
-        t = t + (f2 * f2) * (Ri + etaj * artificial[j]);
+        const SymTensor R = Ri + etaj * artificial[j];
+        t = t + (f2 * f2) * R;
         acc += mass[j] * mul(t, cubicGradW(kernel, xij, r));
+        if (closestWeight && f2 * f2 > closest && ddot(R, R) > 0.0f) closest = f2 * f2;
     });
+    if (closestWeight) *closestWeight = closest;
     return acc;
 }
 

@@ -13,13 +13,16 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
     : solids_(backend, 0),
       anyQuadraticFit_(std::any_of(solids.begin(), solids.end(),
                                    [](const SolidMaterial& m) { return m.model != SolidModel::None && m.quadraticFit; })),
-      rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0),
+      anyArtificialStress_(std::any_of(solids.begin(), solids.end(),
+                                       [](const SolidMaterial& m) { return m.model != SolidModel::None && m.artificialStress > 0.0f; })),
+      rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0), artificialRate_(backend, 0),
       spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
 }
 
 std::size_t SolidStressModule::scratchBytesPerParticle() const {
-    return sizeof(SymTensor) + (anyQuadraticFit_ ? sizeof(SolidOperatorRows) + sizeof(float) : 0);
+    return sizeof(SymTensor) + (anyQuadraticFit_ ? sizeof(SolidOperatorRows) + sizeof(float) : 0) +
+           (anyArtificialStress_ ? sizeof(float) : 0);
 }
 
 void SolidStressModule::computeKinematics(StepContext& ctx) {
@@ -32,6 +35,7 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
             rows_.resize(capacity);
             waveRate_.resize(capacity);
         }
+        if (anyArtificialStress_) artificialRate_.resize(capacity);
     }
     SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
@@ -79,15 +83,22 @@ void SolidStressModule::addForces(StepContext& ctx) {
                      material, solids, rows, stress, artificial_.data(), p.find<float>(field::phase), ctx.grid, ctx.boundary,
                      ctx.kernel,
                      1.0f / cubicW(ctx.kernel, spacing_), p.get<Vec3>(field::velocity), ctx.dt,
-                     p.get<Vec3>(field::acceleration)};
+                     p.get<Vec3>(field::acceleration), anyArtificialStress_ ? artificialRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
 }
 
 float SolidStressModule::maxTimeStep(const StepContext& ctx) const {
-    if (!anyQuadraticFit_ || waveRate_.size() < std::size_t(ctx.particles.size())) return std::numeric_limits<float>::infinity();
-    const float rate = reduceMax(ctx.backend, waveRate_.data(), ctx.particles.size());
-    if (!(rate > 0.0f)) return std::numeric_limits<float>::infinity();
-    return cfl_ * kSolidWaveStepFactor / rate;
+    const int n = ctx.particles.size();
+    float dt = std::numeric_limits<float>::infinity();
+    if (anyQuadraticFit_ && waveRate_.size() >= std::size_t(n)) {
+        const float rate = reduceMax(ctx.backend, waveRate_.data(), n);
+        if (rate > 0.0f) dt = cfl_ * kSolidWaveStepFactor / rate;
+    }
+    if (anyArtificialStress_ && artificialRate_.size() >= std::size_t(n)) {
+        const float rate = reduceMax(ctx.backend, artificialRate_.data(), n);
+        if (rate > 0.0f) dt = std::min(dt, cfl_ / rate);
+    }
+    return dt;
 }
 
 namespace {

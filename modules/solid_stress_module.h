@@ -31,10 +31,12 @@ public:
 private:
     DeviceArray<SolidMaterial> solids_;
     bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
+    bool anyArtificialStress_;  // artificialRate_ exists only with it
     // Per particle, this step only:
     DeviceArray<SolidOperatorRows> rows_;  // B_i of the fit; sigma_i B_i once the forces begin
     DeviceArray<SymTensor> artificial_;
     DeviceArray<float> waveRate_;
+    DeviceArray<float> artificialRate_;  // artificialStressRate (1/s)
     float spacing_;
     float cfl_;
 };

@@ -210,7 +210,11 @@ TEST_CASE("each shipped scene runs only the modules it uses", "[unit][scene]") {
         }
         INFO(config);
         CHECK(names == modules);
-        // wcsph 4 B, solid_stress 84 B, heat and phase_change 8 B each.
-        CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 104u));
+        // wcsph 4 B, solid_stress 84 B and 4 B more where a solid has artificial stress (its
+        // time step's rate), heat and phase_change 8 B each.
+        const bool artificial = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
+            return m.model != SolidModel::None && m.artificialStress > 0.0f;
+        });
+        CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 104u) + (artificial ? 4u : 0u));
     }
 }

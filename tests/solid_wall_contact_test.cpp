@@ -171,17 +171,22 @@ TEST_CASE("an elastic cube thrown onto the floor at 20 m/s keeps every centre ou
     CHECK(most <= start * (1.0 + 1e-3));
 }
 
-TEST_CASE("defect: the elastic jelly at 4 mm survives its corner impact with artificial stress", "[.defect]") {
-    // configs/jelly.json's elastic jelly alone, with the artificial stress its comment turns off:
-    // the open defect of the `sph` operators' artificial stress (README, Solids, has where it
-    // stops and what was tried). Hidden until it passes; 4 min on 2 threads.
+TEST_CASE("the elastic jelly at 4 mm survives its corner impact with artificial stress", "[validation][solid][wall]") {
+    // configs/jelly.json's elastic jelly alone, with the artificial stress its comment leaves
+    // off. At the impact, pairs in tension close in and the f^4 weighing stiffens the body by
+    // 1 + eps f^4: on the sound speed's step alone it stopped at t = 0.249 s (density
+    // exploded); the time step now follows that stiffness (README, Solids). 10 min on 2 threads.
     const Scene scene = test::loadConfig(
         "jelly.json", {R"(sources=[{"shape": "box", "min": [0.05, 0.15, 0.05], "max": [0.15, 0.25, 0.15],
                                     "material": "elastic_jelly", "rotation": [0, 0, 20]}])",
                        "materials.elastic_jelly.artificial_stress=0.3"});
     Simulation sim(buildSetup(scene, test::backend()));
     sim.initialize();
+    REQUIRE_NOTHROW(sim.advanceTo(0.3));
+    const double risen = lowestHeight(sim);
     REQUIRE_NOTHROW(sim.advanceTo(0.35));
-    // It rebounds whole: every centre above the floor.
-    CHECK(lowestHeight(sim) > 0.0);
+    MMSIM_MEASURED("lowest centre " << risen * 1e3 << " mm up at t = 0.3 s; " << sim.stats().steps << " steps to 0.35 s");
+    // It rebounds whole: at t = 0.3 s every centre is more than 10 spacings up (measured 61 mm,
+    // as with half the time step everywhere).
+    CHECK(risen > 0.04);
 }
