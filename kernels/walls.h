@@ -2,7 +2,6 @@
 // Static boundary particles as the kernels see them (sampled walls, floors and boxes), and
 // Coulomb friction against them.
 #include "kernels/neighbour_grid.h"
-#include <cstdio>
 
 namespace mmsim {
 
@@ -45,8 +44,8 @@ MM_INLINE void keepOutOfWalls(int i, Vec3* position, Vec3* velocity, const Bound
         const Vec3 x = position[i];
         bool inside = false;
         Vec3 c{0.0f, 0.0f, 0.0f};
-        forEachNeighbour(walls.grid, walls.position, x, 0.75f * spacing * spacing, [&](uint32_t b, Vec3 xb, float) {
-            if (!inside && fabsf(xb.x) < half && fabsf(xb.y) < half && fabsf(xb.z) < half) {
+        forEachNeighbour(walls.grid, walls.position, x, 0.75f * spacing * spacing, [&](uint32_t b, Vec3 d, float) {
+            if (!inside && fabsf(d.x) < half && fabsf(d.y) < half && fabsf(d.z) < half) {  // d = x - x_b
                 inside = true;
                 c = walls.position[b];
             }
