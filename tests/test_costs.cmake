@@ -1,10 +1,8 @@
 # Read by ctest after the discovered tests. ctest -j starts the costliest tests first, so that
 # no long case is left running alone at the end while other cores idle. Its own record of test
 # times (Testing/Temporary/CTestCostData.txt) cannot hold names with spaces, so the validation
-# cases carry their cost here: rough seconds on two cores, CI-sized (2026-12-16; the 4 mm
-# jelly 2026-12-18).
+# cases carry their cost here: rough seconds on two cores, CI-sized (2026-12-16).
 set(mmsim_test_costs
-  "^the elastic jelly at 4 mm" 600
   "^granular column" 135
   "^a rotating elastic cube" 130
   "^cantilever" 115
@@ -23,7 +21,4 @@ foreach(test IN LISTS mmsim_tests_validation)
       set_tests_properties("${test}" PROPERTIES COST ${cost})
     endif()
   endwhile()
-  # Two at once on two cores, the longest (the 4 mm jelly) takes some 20 min: past ctest's
-  # default limit of 25 min with little to spare.
-  set_tests_properties("${test}" PROPERTIES TIMEOUT 3600)
 endforeach()
