@@ -63,6 +63,10 @@ constexpr float kLinearFitMinPivot = 0.03f;
 /// no larger than a full one's.
 constexpr float kCubicSplineSecondMoment = 0.3f;
 
+/// The largest gain h sum_j |w_ij| the quadratic fit keeps. A lattice's interior particles have
+/// 2.85, faces about 5.4, edges 7.5, corners 9.1; the time step follows the largest.
+constexpr float kQuadraticFitGainCap = 7.5f;
+
 /// The elastic time-step bound dt <= cfl kSolidWaveStepFactor / max_i (c_P sum_j |w_ij|).
 /// The fastest elastic mode of the discrete operators is at most omega = c_P max_i sum_j |w_ij|
 /// (a row-sum bound on the gradient and its adjoint), and leapfrog is stable for omega dt <= 2;
@@ -180,7 +184,8 @@ struct SolidOperatorArgs {
 /// without spread in some direction) the linear fit is used (the corrected gradient of Bonet &
 /// Lok); where that is ill-conditioned too, the uncorrected weights (kCubicSplineSecondMoment).
 MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
-    SolidOperatorRows B{};
+    SolidOperatorRows B{}, BL{};
+    bool hasLinear = false;
     const uint32_t mi = a.material[i];
     if (a.solids[mi].model == SolidModel::None || !a.solids[mi].quadraticFit) {
         a.gradient[i] = a.solids[mi].model == SolidModel::None ? zeroMat3()
@@ -252,23 +257,54 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         }
         if (n == 0)  // too few neighbours, or too flat a set, to fit: the uncorrected weights
             for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (kCubicSplineSecondMoment * h);
+        // The linear fit beside the quadratic one, for the gain cap below.
+        if (n == 9) {
+            for (int r = 0, k = 0; r < 9; ++r)
+                for (int c = 0; c <= r; ++c, ++k)
+                    if (r < 3) M[r * 3 + c] = M[c * 3 + r] = double(A[k]) / double(S);
+            hasLinear = choleskyInPlace(M, 3, double(kLinearFitMinPivot));
+            for (int row = 0; row < 3 && hasLinear; ++row) {
+                double e[3] = {};
+                e[row] = 1.0;
+                choleskySolve(M, 3, e);
+                for (int c = 0; c < 3; ++c) BL.r[row][c] = float(e[c] / (double(S) * double(h)));
+            }
+        }
     }
-    Mat3 G = zeroMat3();
-    float norm = 0.0f;
+    Mat3 G = zeroMat3(), GL = zeroMat3();
+    float norm = 0.0f, normL = 0.0f;
+    auto addMember = [&](float vw, Vec3 xij, Vec3 du) {
+        const Vec3 w = vw * operatorWeight(B, (-invh) * xij);
+        addOuter(G, du, w, 1.0f);
+        norm += length(w);
+        if (hasLinear) {
+            const Vec3 wl = vw * operatorWeight(BL, (-invh) * xij);
+            addOuter(GL, du, wl, 1.0f);
+            normL += length(wl);
+        }
+    };
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
-        const float vw = a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2));
-        const Vec3 w = vw * operatorWeight(B, (-invh) * xij);
-        addOuter(G, a.velocity[j] - vi, w, 1.0f);
-        norm += length(w);
+        addMember(a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2)), xij, a.velocity[j] - vi);
     });
     if (B.wallContact)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            const Vec3 w = (a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2))) * operatorWeight(B, (-invh) * xib);
-            addOuter(G, ghostOffset, w, 1.0f);
-            norm += length(w);
+            addMember(a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2)), xib, ghostOffset);
         });
+    // Gain cap: where h sum_j |w_ij| exceeds kQuadraticFitGainCap (at corners, and where an
+    // impact crowds a neighbourhood), the rows are blended with the linear fit's, also exact
+    // for rigid spin, just enough to meet it. By the triangle inequality the blend's gain is
+    // at most the blend of the two gains, which is what the time step takes.
+    const float cap = kQuadraticFitGainCap * invh;
+    if (hasLinear && norm > cap && normL < norm) {
+        const float t = fminf(1.0f, (norm - cap) / (norm - normL));
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 9; ++c) B.r[r][c] = (1.0f - t) * B.r[r][c] + t * BL.r[r][c];
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) G.m[r][c] = (1.0f - t) * G.m[r][c] + t * GL.m[r][c];
+        norm = (1.0f - t) * norm + t * normL;
+    }
     a.rows[i] = B;
     a.gradient[i] = G;
     a.waveRate[i] = a.solids[mi].waveSpeed * norm;

@@ -1,5 +1,6 @@
 // The solids' velocity gradient (kernels/solid_operators.h) on a particle lattice: exact for a
-// quadratic velocity field at every particle of a block, corners included; bounded weights for
+// quadratic velocity field at every particle of a block (corners within the gain cap's blend),
+// exact for rigid spin with the gain capped everywhere; bounded weights for
 // a particle torn off a body; and the walls' unilateral contact.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -37,8 +38,9 @@ struct Operators {
 };
 
 /// computeSolidOperator at every particle of `points` (one elastic material, no walls, rest
-/// density, the field above as velocity), on the CPU.
-Operators operatorsOf(const std::vector<Vec3>& points) {
+/// density, velocityAt(x) as velocity; by default the field above), on the CPU.
+template <typename Field>
+Operators operatorsOf(const std::vector<Vec3>& points, Field velocityAt) {
     const int n = int(points.size());
     ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
     const float H = 2.6f * kSpacing;
@@ -53,7 +55,7 @@ Operators operatorsOf(const std::vector<Vec3>& points) {
     float* density = store.get<float>(field::density);
     uint32_t* material = store.get<uint32_t>(field::material);
     for (int i = 0; i < n; ++i) {
-        v[i] = fieldAt(x[i]);
+        v[i] = velocityAt(x[i]);
         density[i] = 1000.0f;
         mass[i] = 1000.0f * kSpacing * kSpacing * kSpacing;
         material[i] = 0;
@@ -74,6 +76,8 @@ Operators operatorsOf(const std::vector<Vec3>& points) {
     for (int i = 0; i < n; ++i) computeSolidOperator(i, a);
     return out;
 }
+
+Operators operatorsOf(const std::vector<Vec3>& points) { return operatorsOf(points, fieldAt); }
 
 float largestDifference(const Mat3& a, const Mat3& b) {
     float d = 0.0f;
@@ -103,10 +107,41 @@ TEST_CASE("the quadratic fit differentiates a quadratic field exactly, corners i
     }
     // Exact but for the ridge on the quadratic terms (1e-3 of their moments), which biases a fit
     // by a few tenths of a per cent of the gradient; a linear fit misses it at the faces by up to
-    // h |d2u / dx2|, a sixth of the largest component here.
+    // h |d2u / dx2|, a sixth of the largest component here. The corners' gain (9.1) is capped
+    // at 7.5 by blending in about a third of the linear fit: their error is that share of it.
     INFO("largest error of a gradient component " << worst << " 1/s (corners " << worstCorner
                                                   << "), largest component " << largest << " 1/s");
-    CHECK(worst < 0.01f * largest);
+    CHECK(worst == worstCorner);
+    CHECK(worstCorner < 0.05f * largest);
+    float worstElsewhere = 0.0f;
+    for (std::size_t i = 0; i < block.size(); ++i) {
+        const float err = largestDifference(ops.gradient[i], gradientAt(ops.position[i]));
+        if (ops.waveRate[i] * 0.5f * 2.6f * kSpacing < 7.4f) worstElsewhere = std::fmax(worstElsewhere, err);
+    }
+    CHECK(worstElsewhere < 0.01f * largest);
+}
+
+TEST_CASE("the quadratic fit's gain is capped, and a rigid spin stays exact where it is", "[unit][solid]") {
+    std::vector<Vec3> block;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int k = 0; k < 8; ++k) block.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+    // Rigid spin about (1, 2, 3) / sqrt 14 at 10 rad/s: u = omega x x, grad u = [omega]_x.
+    const Vec3 w = (10.0f / std::sqrt(14.0f)) * Vec3{1.0f, 2.0f, 3.0f};
+    const Operators ops = operatorsOf(block, [&](Vec3 x) { return Vec3{w.y * x.z - w.z * x.y, w.z * x.x - w.x * x.z, w.x * x.y - w.y * x.x}; });
+    Mat3 spin = zeroMat3();
+    spin.m[0][1] = -w.z, spin.m[0][2] = w.y, spin.m[1][0] = w.z, spin.m[1][2] = -w.x, spin.m[2][0] = -w.y,
+    spin.m[2][1] = w.x;
+    const float h = 0.5f * 2.6f * kSpacing;
+    float worst = 0.0f, largestGain = 0.0f;
+    for (std::size_t i = 0; i < block.size(); ++i) {
+        worst = std::fmax(worst, largestDifference(ops.gradient[i], spin));
+        largestGain = std::fmax(largestGain, h * ops.waveRate[i]);
+    }
+    INFO("largest gain h sum |w| " << largestGain << ", largest spin error " << worst << " 1/s");
+    CHECK(largestGain < kQuadraticFitGainCap * 1.001f);
+    CHECK(largestGain > 0.95f * kQuadraticFitGainCap);  // the corners reach it
+    CHECK(worst < 1e-3f * length(w));
 }
 
 TEST_CASE("a particle torn off a body gets weights no larger than a full neighbourhood's", "[unit][solid]") {
