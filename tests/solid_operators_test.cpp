@@ -14,6 +14,16 @@ using namespace mmsim;
 namespace {
 
 constexpr float kSpacing = 0.01f;
+constexpr float kSmoothingLength = 1.3f * kSpacing;  // h; the kernel's reach is 2h
+
+/// n x n x n particles at kSpacing from the origin.
+std::vector<Vec3> latticeBlock(int n) {
+    std::vector<Vec3> block;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) block.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+    return block;
+}
 
 /// A velocity field with linear and quadratic parts, and its exact gradient (du_a / dx_b).
 Vec3 fieldAt(Vec3 x) {
@@ -43,7 +53,7 @@ template <typename Field>
 Operators operatorsOf(const std::vector<Vec3>& points, Field velocityAt) {
     const int n = int(points.size());
     ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
-    const float H = 2.6f * kSpacing;
+    const float H = 2.0f * kSmoothingLength;
     NeighbourGrid grid(Backend::Cpu, Vec3{-0.1f, -0.1f, -0.1f}, Vec3{0.3f, 0.1f, 0.1f}, H);
     grid.sortAndBuild(store);
 
@@ -88,55 +98,43 @@ float largestDifference(const Mat3& a, const Mat3& b) {
 
 }  // namespace
 
-TEST_CASE("the quadratic fit differentiates a quadratic field exactly, corners included", "[unit][solid]") {
-    std::vector<Vec3> block;
-    for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 8; ++j)
-            for (int k = 0; k < 8; ++k) block.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+TEST_CASE("the quadratic fit differentiates a quadratic field exactly, its capped corners within 5 %", "[unit][solid]") {
+    const std::vector<Vec3> block = latticeBlock(8);
     const Operators ops = operatorsOf(block);
-    float worst = 0.0f, worstCorner = 0.0f, largest = 0.0f;
+    float worstCorner = 0.0f, worstElsewhere = 0.0f, largest = 0.0f;
     for (std::size_t i = 0; i < block.size(); ++i) {
         const Vec3 x = ops.position[i];
         const float err = largestDifference(ops.gradient[i], gradientAt(x));
-        worst = std::fmax(worst, err);
         largest = std::fmax(largest, largestDifference(gradientAt(x), zeroMat3()));
         const bool corner = (x.x < 0.5f * kSpacing || x.x > 6.5f * kSpacing) &&
                             (x.y < 0.5f * kSpacing || x.y > 6.5f * kSpacing) &&
                             (x.z < 0.5f * kSpacing || x.z > 6.5f * kSpacing);
         if (corner) worstCorner = std::fmax(worstCorner, err);
+        else worstElsewhere = std::fmax(worstElsewhere, err);
     }
     // Exact but for the ridge on the quadratic terms (1e-3 of their moments), which biases a fit
     // by a few tenths of a per cent of the gradient; a linear fit misses it at the faces by up to
     // h |d2u / dx2|, a sixth of the largest component here. The corners' gain (9.1) is capped
     // at 7.5 by blending in about a third of the linear fit: their error is that share of it.
-    INFO("largest error of a gradient component " << worst << " 1/s (corners " << worstCorner
-                                                  << "), largest component " << largest << " 1/s");
-    CHECK(worst == worstCorner);
-    CHECK(worstCorner < 0.05f * largest);
-    float worstElsewhere = 0.0f;
-    for (std::size_t i = 0; i < block.size(); ++i) {
-        const float err = largestDifference(ops.gradient[i], gradientAt(ops.position[i]));
-        if (ops.waveRate[i] * 0.5f * 2.6f * kSpacing < 7.4f) worstElsewhere = std::fmax(worstElsewhere, err);
-    }
+    INFO("largest error of a gradient component " << worstElsewhere << " 1/s, at corners " << worstCorner
+                                                  << ", largest component " << largest << " 1/s");
     CHECK(worstElsewhere < 0.01f * largest);
+    CHECK(worstCorner < 0.05f * largest);
 }
 
 TEST_CASE("the quadratic fit's gain is capped, and a rigid spin stays exact where it is", "[unit][solid]") {
-    std::vector<Vec3> block;
-    for (int i = 0; i < 8; ++i)
-        for (int j = 0; j < 8; ++j)
-            for (int k = 0; k < 8; ++k) block.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+    const std::vector<Vec3> block = latticeBlock(8);
     // Rigid spin about (1, 2, 3) / sqrt 14 at 10 rad/s: u = omega x x, grad u = [omega]_x.
     const Vec3 w = (10.0f / std::sqrt(14.0f)) * Vec3{1.0f, 2.0f, 3.0f};
-    const Operators ops = operatorsOf(block, [&](Vec3 x) { return Vec3{w.y * x.z - w.z * x.y, w.z * x.x - w.x * x.z, w.x * x.y - w.y * x.x}; });
+    const Operators ops = operatorsOf(
+        block, [&](Vec3 x) { return Vec3{w.y * x.z - w.z * x.y, w.z * x.x - w.x * x.z, w.x * x.y - w.y * x.x}; });
     Mat3 spin = zeroMat3();
     spin.m[0][1] = -w.z, spin.m[0][2] = w.y, spin.m[1][0] = w.z, spin.m[1][2] = -w.x, spin.m[2][0] = -w.y,
     spin.m[2][1] = w.x;
-    const float h = 0.5f * 2.6f * kSpacing;
     float worst = 0.0f, largestGain = 0.0f;
     for (std::size_t i = 0; i < block.size(); ++i) {
         worst = std::fmax(worst, largestDifference(ops.gradient[i], spin));
-        largestGain = std::fmax(largestGain, h * ops.waveRate[i]);
+        largestGain = std::fmax(largestGain, kSmoothingLength * ops.waveRate[i]);
     }
     INFO("largest gain h sum |w| " << largestGain << ", largest spin error " << worst << " 1/s");
     CHECK(largestGain < kQuadraticFitGainCap * 1.001f);
