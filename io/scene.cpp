@@ -119,7 +119,9 @@ SimulationConfig readSimulation(const json& j, json& out) {
     s.particleSpacing = r.number("particle_spacing", Range::positive());
     s.fps = r.number("fps", Range::positive());
     s.frames = r.integer("frames", Range::closed(0, 1e7));
-    s.supportRatio = r.number("support_ratio", 2.6, Range::closed(1.5, 5.0));
+    const bool wendland = r.choice("kernel", "cubic_spline", {"cubic_spline", "wendland_c2"}) == "wendland_c2";
+    s.kernelShape = wendland ? KernelShape::WendlandC2 : KernelShape::CubicSpline;
+    s.supportRatio = r.number("support_ratio", defaultSupportRatio(s.kernelShape), Range::closed(1.5, 5.0));
     s.cfl = r.number("cfl", 0.4, Range{0.0, 1.0, true, false});
     s.forceFactor = r.number("force_factor", 0.25, Range{0.0, 1.0, true, false});
     s.dtMax = r.number("dt_max", 1e-3, Range::positive());

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "kernels/sph_kernel.h"
 #include "solver/parameters.h"
 
 namespace mmsim {
@@ -54,6 +55,7 @@ struct SimulationConfig {
     double fps = 0.0;
     int frames = 0;
     double supportRatio = 0.0;  // kernel support H / particle spacing
+    KernelShape kernelShape = KernelShape::CubicSpline;  // simulation.kernel
     double cfl = 0.0, forceFactor = 0.0, dtMax = 0.0, dtMin = 0.0;
     double deltaSph = 0.0;  // delta-SPH density diffusion coefficient
     Vec3d gravity{};

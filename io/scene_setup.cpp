@@ -132,6 +132,7 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     s.backend = backend;
     s.particleSpacing = float(sim.particleSpacing);
     s.supportRadius = float(sim.supportRatio * sim.particleSpacing);
+    s.kernelShape = sim.kernelShape;
     s.gravity = toVec3(sim.gravity);
     s.timeStep.cfl = float(sim.cfl);
     s.timeStep.forceFactor = float(sim.forceFactor);

@@ -1,6 +1,6 @@
 #pragma once
 // SPH fields of the particles evaluated at arbitrary points (the voxel centres of the render
-// caches): the interpolant A(x) = sum_j m_j / rho_j A_j W(x - x_j) with the solver's own cubic
+// caches): the interpolant A(x) = sum_j m_j / rho_j A_j W(x - x_j) with the solver's own smoothing
 // kernel, model.md section 1. For the density itself this is rho(x) = sum_j m_j W(x - x_j),
 // whose integral over space is the particles' total mass exactly (each W integrates to 1).
 #include "kernels/neighbour_grid.h"
@@ -29,7 +29,7 @@ MM_INLINE void sampleFields(int k, const FieldSampleArgs& a) {
     Vec3 momentum{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, x, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3, float r2) {
         if (a.onlyMaterial >= 0 && a.material[j] != uint32_t(a.onlyMaterial)) return;
-        const float w = a.mass[j] * cubicW(a.kernel, sqrtf(r2));
+        const float w = a.mass[j] * kernelW(a.kernel, sqrtf(r2));
         rho += w;
         if (a.velocity) momentum += w * a.velocity[j];
     });
@@ -52,7 +52,7 @@ struct FieldAverageArgs {
 MM_INLINE void sampleAverage(int k, const FieldAverageArgs& a) {
     float weight = 0.0f, sum = 0.0f;
     forEachNeighbour(a.grid, a.position, a.point[k], a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3, float r2) {
-        const float w = a.mass[j] * cubicW(a.kernel, sqrtf(r2));
+        const float w = a.mass[j] * kernelW(a.kernel, sqrtf(r2));
         weight += w;
         sum += w * a.value[j];
     });

@@ -63,14 +63,14 @@ MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
         if (r2 == 0.0f) return;
         const float kij = pairConductance(ki, conductivityAt(j, a));
         const float Vj = a.mass[j] / a.density[j];
-        flux += Vj * kij * (Ti - a.temperature[j]) * dot(xij, cubicGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
+        flux += Vj * kij * (Ti - a.temperature[j]) * dot(xij, kernelGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
     });
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float kib = pairConductance(ki, a.wallConductivity[b]);
             flux += a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
-                    dot(xib, cubicGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
+                    dot(xib, kernelGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
         });
     a.temperatureRate[i] = flux / (a.density[i] * specificHeatAt(uint32_t(i), a));
 }

@@ -18,7 +18,7 @@
 //   A_i = sum_j V_j W_ij P P^T / S_i,  S_i = sum_j V_j W_ij,  plus a ridge on the quadratic diagonal,
 //   w_ij = V_j W_ij B_i P(d_ij),  B_i = [A_i^-1]_{rows 0..2} / (S_i h),
 //   (grad u)_i = sum_j (u_j - u_i) (x) w_ij.
-// The cubic spline weighs the fit. The continuity equation of a solid takes the trace of this
+// The smoothing kernel weighs the fit. The continuity equation of a solid takes the trace of this
 // gradient. The force follows from the stress power sum_i V_i sigma_i : (grad u)_i: its
 // derivative by u_k is
 //   a_i = (1 / rho_i) sum_j V_j W_ij [sigma_i B_i P(d_ij) - sigma_j B_j P(d_ji)],
@@ -53,15 +53,9 @@ constexpr float kSolidOperatorRidge = 1e-3f;
 constexpr int kMinQuadraticFitMembers = 12;
 
 /// The linear fit is taken where every squared pivot of its normalised moments is at least this:
-/// a full neighbourhood's are about 0.3 (kCubicSplineSecondMoment), so its weights are within
+/// a full neighbourhood's are about 0.3 (the kernel's second moment), so its weights are within
 /// about ten times a full one's.
 constexpr float kLinearFitMinPivot = 0.03f;
-
-/// int W(r) (x / h)^2 dV for the cubic spline of smoothing length h (support 2h): 0.9 / 3.
-/// Where neither fit is determined, w_ij = V_j W_ij d_ij / (0.3 h): the gradient that a full
-/// neighbourhood reads exactly, uncorrected, so that a sparse one reads less of it, with weights
-/// no larger than a full one's.
-constexpr float kCubicSplineSecondMoment = 0.3f;
 
 /// The largest gain h sum_j |w_ij| the quadratic fit keeps. A lattice's interior particles have
 /// 2.85, faces about 5.4, edges 7.5, corners 9.1; the time step follows the largest.
@@ -182,7 +176,8 @@ struct SolidOperatorArgs {
 /// gain times the wave speed bounds the fastest elastic frequency the particle takes part in. Where the nine-term
 /// fit is not determined (fewer than kMinQuadraticFitMembers neighbours of its body, or a set
 /// without spread in some direction) the linear fit is used (the corrected gradient of Bonet &
-/// Lok); where that is ill-conditioned too, the uncorrected weights (kCubicSplineSecondMoment).
+/// Lok); where that is ill-conditioned too, the uncorrected weights w_ij = V_j W_ij d_ij / (M h),
+/// M = int W (x / h)^2 dV: the gradient a full neighbourhood reads exactly, a sparse one less.
 MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     SolidOperatorRows B{}, BL{};
     bool hasLinear = false;
@@ -213,7 +208,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     int ownMembers = 0;
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
-        addMoment(a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2)), xij);
+        addMoment(a.mass[j] / a.density[j] * kernelW(a.kernel, sqrtf(r2)), xij);
         ++ownMembers;
     });
     Vec3 wallNormal{0.0f, 0.0f, 0.0f};
@@ -221,7 +216,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, sqrtf(r2));
+            wallNormal -= a.boundary.volume[b] * kernelGradW(a.kernel, xib, sqrtf(r2));
             nearestWall2 = r2 < nearestWall2 ? r2 : nearestWall2;
         });
     B.wallContact = nearestWall2 < a.contactDistance * a.contactDistance &&
@@ -229,7 +224,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     if (B.wallContact)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            addMoment(a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2)), xib);
+            addMoment(a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib);
         });
     const Vec3 ghostOffset = wallGhostVelocityOffset(vi, wallNormal);
     if (S > 0.0f) {
@@ -256,7 +251,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             for (int c = 0; c < n; ++c) B.r[row][c] = float(e[c] / (double(S) * double(h)));
         }
         if (n == 0)  // too few neighbours, or too flat a set, to fit: the uncorrected weights
-            for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (kCubicSplineSecondMoment * h);
+            for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (a.kernel.secondMoment * h);
         // The linear fit beside the quadratic one, for the gain cap below.
         if (n == 9) {
             for (int r = 0, k = 0; r < 9; ++r)
@@ -285,12 +280,12 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     };
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
-        addMember(a.mass[j] / a.density[j] * cubicW(a.kernel, sqrtf(r2)), xij, a.velocity[j] - vi);
+        addMember(a.mass[j] / a.density[j] * kernelW(a.kernel, sqrtf(r2)), xij, a.velocity[j] - vi);
     });
     if (B.wallContact)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            addMember(a.boundary.volume[b] * cubicW(a.kernel, sqrtf(r2)), xib, ghostOffset);
+            addMember(a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib, ghostOffset);
         });
     // Gain cap: where h sum_j |w_ij| exceeds kQuadraticFitGainCap (at corners, and where an
     // impact crowds a neighbourhood), the rows are blended with the linear fit's, also exact
@@ -379,7 +374,7 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
         const float r = sqrtf(r2);
-        const float W = cubicW(a.kernel, r);
+        const float W = kernelW(a.kernel, r);
         const SolidOperatorRows& Tj = a.stressRows[j];
         float P[9];
         quadraticBasis((-invh) * xij, P);  // d = (x_j - x_i) / h
@@ -394,7 +389,7 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
         const float q = W * a.spacingKernel, q4 = q * q * q * q;
         if (q4 > 1.0f) {
             const SymTensor R = Ri + a.artificial[j];
-            acc += (a.mass[j] * (q4 - 1.0f)) * mul(R, cubicGradW(a.kernel, xij, r));
+            acc += (a.mass[j] * (q4 - 1.0f)) * mul(R, kernelGradW(a.kernel, xij, r));
             if (q4 - 1.0f > closest && ddot(R, R) > 0.0f) closest = q4 - 1.0f;
         }
     });
@@ -412,9 +407,9 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
                          [&](uint32_t b, Vec3 xib, float r2) {
                              if (r2 == 0.0f) return;
                              const float r = sqrtf(r2);
-                             const float vw = a.boundary.volume[b] * cubicW(a.kernel, r);
+                             const float vw = a.boundary.volume[b] * kernelW(a.kernel, r);
                              wallTraction += vw * operatorWeight(Ti, (-invh) * xib);
-                             wallNormal -= a.boundary.volume[b] * cubicGradW(a.kernel, xib, r);
+                             wallNormal -= a.boundary.volume[b] * kernelGradW(a.kernel, xib, r);
                              mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];
                          });
         const float n2 = dot(wallNormal, wallNormal);

@@ -2,8 +2,11 @@
 // SPH smoothing kernels. Everything is written in terms of the support radius H (W = 0 for
 // r >= H), the convention of SPlisHSPlasH; the smoothing length is h = H / 2.
 //
-// - Cubic spline (Monaghan 1992), 3D normalisation 8 / (pi H^3): density, pressure and viscous
-//   forces, and rasterised fields.
+// - The smoothing kernel W, one shape per scene (`simulation.kernel`), for density, pressure,
+//   viscous and stress forces, heat, the phase field and rasterised fields:
+//   - cubic spline (Monaghan 1992), 8 / (pi H^3) (6 q^2 (q - 1) + 1 | 2 (1 - q)^3), q = r / H;
+//   - Wendland C2 (Wendland 1995), 21 / (2 pi H^3) (1 - q)^4 (1 + 4 q). Its Fourier transform
+//     is positive, so it does not pair particles at many neighbours (Dehnen & Aly 2012).
 // - Spiky gradient (Mueller et al. 2003), 15 / (pi H^6) (H - r)^3: the paper's velocity
 //   gradients (equation 26), whose gradient does not vanish as r -> 0.
 // The kernel holds no static state: its constants travel by value in KernelParams.
@@ -11,46 +14,61 @@
 
 namespace mmsim {
 
+enum class KernelShape : int { CubicSpline = 0, WendlandC2 = 1 };
+
 struct KernelParams {
-    float H;           // support radius (m)
-    float invH;        // 1 / H
-    float cubicSigma;  // 8 / (pi H^3)
-    float spikySigma;  // 15 / (pi H^6)
+    float H;             // support radius (m)
+    float invH;          // 1 / H
+    KernelShape shape;   // the smoothing kernel W
+    float sigma;         // W's normalisation: 8 / (pi H^3) or 21 / (2 pi H^3)
+    float secondMoment;  // int W (x / h)^2 dV per axis: 0.3 (cubic spline) or 4 / 15 (Wendland C2)
+    float spikySigma;    // 15 / (pi H^6)
 };
 
-inline KernelParams makeKernelParams(float supportRadius) {
+inline KernelParams makeKernelParams(float supportRadius, KernelShape shape = KernelShape::CubicSpline) {
     const double pi = 3.14159265358979323846;
     const double H = supportRadius;
     KernelParams k;
     k.H = float(H);
     k.invH = float(1.0 / H);
-    k.cubicSigma = float(8.0 / (pi * H * H * H));
+    k.shape = shape;
+    const bool wendland = shape == KernelShape::WendlandC2;
+    k.sigma = float((wendland ? 21.0 / (2.0 * pi) : 8.0 / pi) / (H * H * H));
+    k.secondMoment = wendland ? float(4.0 / 15.0) : 0.3f;
     k.spikySigma = float(15.0 / (pi * H * H * H * H * H * H));
     return k;
 }
 
-/// Cubic spline W(r).
-MM_INLINE float cubicW(const KernelParams& k, float r) {
+/// The default support H / spacing: 2.6 for the cubic spline; for Wendland C2 the same width
+/// (second moment, 0.075 H^2 against H^2 / 15), 2.6 sqrt(1.125) = 2.76, rounded to 2.8, which
+/// still holds the 81 lattice neighbours. At 2.6 Wendland C2's lattice gradient is 2.1 % low
+/// and a hydrostatic tank stirs itself to 0.1 m/s within 0.4 s (README, Kernels).
+inline double defaultSupportRatio(KernelShape shape) { return shape == KernelShape::WendlandC2 ? 2.8 : 2.6; }
+
+/// The smoothing kernel W(r).
+MM_INLINE float kernelW(const KernelParams& k, float r) {
     const float q = r * k.invH;
     if (q >= 1.0f) return 0.0f;
-    if (q <= 0.5f) return k.cubicSigma * (6.0f * q * q * (q - 1.0f) + 1.0f);
     const float t = 1.0f - q;
-    return k.cubicSigma * 2.0f * t * t * t;
+    if (k.shape == KernelShape::WendlandC2) return k.sigma * (t * t) * (t * t) * (1.0f + 4.0f * q);
+    if (q <= 0.5f) return k.sigma * (6.0f * q * q * (q - 1.0f) + 1.0f);
+    return k.sigma * 2.0f * t * t * t;
 }
 
-/// dW/dr of the cubic spline (<= 0).
-MM_INLINE float cubicDWdr(const KernelParams& k, float r) {
+/// dW/dr of the smoothing kernel (<= 0).
+MM_INLINE float kernelDWdr(const KernelParams& k, float r) {
     const float q = r * k.invH;
     if (q >= 1.0f) return 0.0f;
-    if (q <= 0.5f) return k.cubicSigma * k.invH * 6.0f * q * (3.0f * q - 2.0f);
     const float t = 1.0f - q;
-    return -k.cubicSigma * k.invH * 6.0f * t * t;
+    if (k.shape == KernelShape::WendlandC2) return -20.0f * k.sigma * k.invH * q * t * t * t;
+    if (q <= 0.5f) return k.sigma * k.invH * 6.0f * q * (3.0f * q - 2.0f);
+    return -k.sigma * k.invH * 6.0f * t * t;
 }
 
 /// grad_i W(x_i - x_j) for xij = x_i - x_j, r = |xij|. Zero at r = 0 (the self pair).
-MM_INLINE Vec3 cubicGradW(const KernelParams& k, Vec3 xij, float r) {
+MM_INLINE Vec3 kernelGradW(const KernelParams& k, Vec3 xij, float r) {
     if (r <= 1e-12f * k.H) return Vec3{0.0f, 0.0f, 0.0f};
-    return (cubicDWdr(k, r) / r) * xij;
+    return (kernelDWdr(k, r) / r) * xij;
 }
 
 /// Spiky kernel value, for tests of its gradient.
@@ -72,7 +90,7 @@ MM_INLINE Vec3 spikyGradW(const KernelParams& k, Vec3 xij, float r) {
 /// Laplacian lap A_i = -sum_j V_j (A_i - A_j) w_ij (phase field, concentrations).
 MM_INLINE float brookshawWeight(const KernelParams& k, Vec3 xij, float r2) {
     const float h = 0.5f * k.H;
-    return -2.0f * dot(xij, cubicGradW(k, xij, sqrtf(r2))) / (r2 + 0.01f * h * h);
+    return -2.0f * dot(xij, kernelGradW(k, xij, sqrtf(r2))) / (r2 + 0.01f * h * h);
 }
 
 }  // namespace mmsim

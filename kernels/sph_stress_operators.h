@@ -74,11 +74,11 @@ MM_INLINE Vec3 sphStressDivergence(int i, const Vec3* position, const float* mas
         const float rhoj = density[j];
         const float etaj = solidFraction ? solidFraction[j] : 1.0f;
         SymTensor t = si + (etaj / (rhoj * rhoj)) * stress[j];
-        const float f = cubicW(kernel, r) * spacingKernel;
+        const float f = kernelW(kernel, r) * spacingKernel;
         const float f2 = f * f;
         const SymTensor R = Ri + etaj * artificial[j];
         t = t + (f2 * f2) * R;
-        acc += mass[j] * mul(t, cubicGradW(kernel, xij, r));
+        acc += mass[j] * mul(t, kernelGradW(kernel, xij, r));
         if (closestWeight && f2 * f2 > closest && ddot(R, R) > 0.0f) closest = f2 * f2;
     });
     if (closestWeight) *closestWeight = closest;

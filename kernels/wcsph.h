@@ -149,7 +149,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     float divergence = 0.0f, diffusion = 0.0f;
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;
-        const Vec3 grad = cubicGradW(a.kernel, xij, sqrtf(r2));
+        const Vec3 grad = kernelGradW(a.kernel, xij, sqrtf(r2));
         const float rhoj = a.density[j];
         const float Vj = a.mass[j] / rhoj;
         const bool samePair = a.material[j] == a.material[i];
@@ -164,7 +164,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     if (a.boundary.count > 0 && !mi.quadraticFitPairs)  // the fit holds the walls of a solid's own pairs
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            divergence += a.boundary.volume[b] * dot(vi, cubicGradW(a.kernel, xib, sqrtf(r2)));
+            divergence += a.boundary.volume[b] * dot(vi, kernelGradW(a.kernel, xib, sqrtf(r2)));
         });
     if (mi.quadraticFitPairs) {
         const Mat3& G = a.solidGradient[i];
@@ -248,7 +248,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;  // self
         const float r = sqrtf(r2);
-        const Vec3 grad = cubicGradW(a.kernel, xij, r);
+        const Vec3 grad = kernelGradW(a.kernel, xij, r);
         const WcsphMaterial mj = wcsphMaterialAt(j, a.material, a.materials, a.mixture);
         const float rhoj = a.density[j];
         const Vec3 vij = vi - a.velocity[j];
@@ -278,7 +278,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float r = sqrtf(r2);
-            const Vec3 grad = cubicGradW(a.kernel, xib, r);
+            const Vec3 grad = kernelGradW(a.kernel, xib, r);
             const float rhob = mi.restDensity * a.boundary.densityRatio[b];
             const float Pi = artificialViscosity(a.boundary.viscosity[b], mi.soundSpeed, 0.5f * (rhoi + rhob), h,
                                                  vi, xib, r2);
@@ -325,7 +325,7 @@ MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
     float sumW = 0.0f, sumP = 0.0f, sumB = 0.0f, sumInvGamma = 0.0f;
     Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
-        const float w = cubicW(a.kernel, sqrtf(r2));
+        const float w = kernelW(a.kernel, sqrtf(r2));
         const WcsphMaterial m = wcsphMaterialAt(f, a.material, a.materials, a.mixture);
         sumW += w;
         sumP += a.pressure[f] * w;

@@ -82,7 +82,7 @@ void SolidStressModule::addForces(StepContext& ctx) {
     SolidForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
                      material, solids, rows, stress, artificial_.data(), p.find<float>(field::phase), ctx.grid, ctx.boundary,
                      ctx.kernel,
-                     1.0f / cubicW(ctx.kernel, spacing_), p.get<Vec3>(field::velocity), ctx.dt,
+                     1.0f / kernelW(ctx.kernel, spacing_), p.get<Vec3>(field::velocity), ctx.dt,
                      p.get<Vec3>(field::acceleration), anyArtificialStress_ ? artificialRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
 }

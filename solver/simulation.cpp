@@ -14,7 +14,7 @@
 namespace mmsim {
 
 Simulation::Simulation(const SimulationSetup& s)
-    : backend_(s.backend), kernel_(makeKernelParams(s.supportRadius)), gravity_(s.gravity), limits_(s.timeStep),
+    : backend_(s.backend), kernel_(makeKernelParams(s.supportRadius, s.kernelShape)), gravity_(s.gravity), limits_(s.timeStep),
       particles_(s.backend), boundary_(s.backend),
       grid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius),
       boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), restDensity_(s.backend, 0),

@@ -28,6 +28,7 @@ struct SimulationSetup {
     Backend backend = Backend::Cpu;
     float particleSpacing = 0.0f;
     float supportRadius = 0.0f;  // H
+    KernelShape kernelShape = KernelShape::CubicSpline;
     Vec3 gravity{0.0f, -9.81f, 0.0f};
     Vec3 domainLower{}, domainUpper{};
     TimeStepLimits timeStep;

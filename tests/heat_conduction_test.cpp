@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "modules/heat_module.h"
@@ -26,7 +27,8 @@ struct Side {
 // x > 0 (60 x 14 x 14 particles at the default 1 cm). The diffusivities (near 0.017 m^2/s) are
 // chosen so that the fronts spread several spacings in about a hundred steps of the diffusion
 // limit.
-nlohmann::json barScene(const Side& cold, const Side& hot, double dx = 0.01, int across = 14) {
+nlohmann::json barScene(const Side& cold, const Side& hot, double dx = 0.01, int across = 14,
+                        const std::string& kernel = "cubic_spline") {
     auto material = [](const Side& s) {
         return nlohmann::json{{"kind", "fluid"}, {"density", s.density}, {"speed_of_sound", 1},
                               {"conductivity", s.conductivity}, {"heat_capacity", s.heatCapacity}};
@@ -41,6 +43,7 @@ nlohmann::json barScene(const Side& cold, const Side& hot, double dx = 0.01, int
     })");
     scene["materials"] = {{"cold", material(cold)}, {"hot", material(hot)}};
     scene["simulation"]["particle_spacing"] = dx;
+    scene["simulation"]["kernel"] = kernel;
     for (nlohmann::json& s : scene["sources"]) s["max"][1] = s["max"][2] = across * dx;
     scene["sources"][0]["temperature"] = cold.temperature;
     scene["sources"][1]["temperature"] = hot.temperature;
@@ -57,9 +60,10 @@ struct BarResult {
     long particles = 0, steps = 0;
 };
 
-BarResult runBar(const Side& cold, const Side& hot, double t, double dx = 0.01, int across = 14) {
+BarResult runBar(const Side& cold, const Side& hot, double t, double dx = 0.01, int across = 14,
+                 const std::string& kernel = "cubic_spline") {
     const auto start = std::chrono::steady_clock::now();
-    const Scene scene = parseScene(barScene(cold, hot, dx, across));
+    const Scene scene = parseScene(barScene(cold, hot, dx, across, kernel));
     Simulation sim(buildSetup(scene, test::backend()));
     sim.initialize();
     auto energy = [&] {
@@ -113,7 +117,9 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
     // effusivities 130 and 32.5, contact temperature 320 K. The arithmetic mean of the
     // conductivities would pass 1.6 times the harmonic mean's flux across the interface.
     const Side cold{1000.0, 1.0, 16.9, 300.0}, hot{250.0, 1.0, 4.225, 400.0};
-    const BarResult r = runBar(cold, hot, 0.1);
+    const std::string kernel = GENERATE(as<std::string>(), "cubic_spline", "wendland_c2");
+    INFO("kernel " << kernel);
+    const BarResult r = runBar(cold, hot, 0.1, 0.01, 14, kernel);
     // With one diffusivity, the layers at -/+ d read T_c + (T_side - T_c) E with one factor E:
     // two equations that give T_c from the simulation alone.
     const double T1 = cold.temperature, T2 = hot.temperature;
@@ -131,7 +137,7 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
     // spacing is the free surface's, whose outer layer conducts along it at 77 % of the bulk
     // (the lattice sum of the Brookshaw weights without the neighbours outside, H = 2.6
     // spacings), a share of the cross-section that halves with dx.
-    if (test::fullValidation()) {
+    if (test::fullValidation() && kernel == "cubic_spline") {
         double coarser = 1e30;
         for (const double dx : {0.02, 0.01, 0.005}) {
             const BarResult s = runBar(cold, hot, 0.1, dx, int(std::lround(0.14 / dx)));

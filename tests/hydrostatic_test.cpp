@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "tests/study_support.h"
 
@@ -70,7 +71,11 @@ TankResult runTank(const Scene& scene, double settle, double window, double marg
 }  // namespace
 
 TEST_CASE("hydrostatic tank: pressure is rho g (H - y) within 2 % of rho g H", "[validation][hydrostatic]") {
-    const Scene scene = test::loadConfig("hydrostatic_tank.json");
+    // Both smoothing kernels: Wendland C2's lattice gradient is 2.1 % low at H = 2.6 spacings
+    // (tests/sph_kernel_test.cpp), which the settled density takes up.
+    const std::string kernel = GENERATE(as<std::string>(), "cubic_spline", "wendland_c2");
+    INFO("kernel " << kernel);
+    const Scene scene = test::loadConfig("hydrostatic_tank.json", {"simulation.kernel=" + kernel});
     const ShapeConfig& water = scene.sources.at(0).shape;
     const double dx = scene.simulation.particleSpacing;
     // Interior: at least three spacings from every wall and from the surface.

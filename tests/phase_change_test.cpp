@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -84,9 +85,11 @@ struct StefanResult {
 // along the bar, from that plane. The mobility makes the transition fast against the front
 // (a layer melts at most 1 K above T_m), so that the front is heat-limited as in Stefan's.
 // The bar is `length` x `across` x `across` spacings on a wall 3 deep.
-StefanResult stefanRun(double dx, const std::vector<double>& times, int length = 30, int across = 14) {
+StefanResult stefanRun(double dx, const std::vector<double>& times, int length = 30, int across = 14,
+                       const std::string& kernel = "cubic_spline") {
     json d = restingScene();
     d["simulation"]["particle_spacing"] = dx;
+    d["simulation"]["kernel"] = kernel;
     d["materials"]["butter"] = meltingMaterial();
     d["sources"] = json::array({json{{"shape", "box"}, {"min", {3 * dx, 0, 0}}, {"max", {(3 + length) * dx, across * dx, across * dx}},
                                      {"material", "butter"}, {"temperature", 300}}});
@@ -131,11 +134,14 @@ TEST_CASE("a slab on a hot wall melts with the Stefan front 2 lambda sqrt(a t)",
     // CI-sized: 1 cm spacing, 30 x 14 x 14. The full length (error against run time) keeps the
     // bar 0.16 m long and 0.14 m across at 2 cm, 1 cm and 5 mm: what does not converge at a
     // fixed count across is the free surface's slower conduction along it (the conduction test's).
+    // Both smoothing kernels (the melting scenes use Wendland C2).
+    const std::string kernel = GENERATE(as<std::string>(), "cubic_spline", "wendland_c2");
+    INFO("kernel " << kernel);
     double coarser = 1.0;
     for (const double dx : test::ciOrFull(std::vector<double>{0.01}, std::vector<double>{0.02, 0.01, 0.005})) {
         const bool full = test::fullValidation();
-        const StefanResult r = full ? stefanRun(dx, {0.1, 0.2, 0.3}, int(std::lround(0.16 / dx)), int(std::lround(0.14 / dx)))
-                                    : stefanRun(dx, {0.1, 0.2, 0.3});
+        const StefanResult r = full ? stefanRun(dx, {0.1, 0.2, 0.3}, int(std::lround(0.16 / dx)), int(std::lround(0.14 / dx)), kernel)
+                                    : stefanRun(dx, {0.1, 0.2, 0.3}, 30, 14, kernel);
         MMSIM_MEASURED("Stefan at dx = " << dx << " m: worst " << 100.0 * r.worst << " % in " << r.seconds
                                          << " s wall (CPU)");
         // 5 %: the held plane's offset and the SPH Laplacian on a lattice of H = 2.6 spacings

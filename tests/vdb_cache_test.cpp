@@ -100,7 +100,7 @@ TEST_CASE("density, concentration and velocity grids of a particle block", "[io]
         double rho = 0.0;
         for (int i = 0; i < frame.count; ++i)
             rho += 1000.0 * dx * dx * dx *
-                   cubicW(kernel, length(positionOf(frame, i) - Vec3{float(c.x()), float(c.y()), float(c.z())}));
+                   kernelW(kernel, length(positionOf(frame, i) - Vec3{float(c.x()), float(c.y()), float(c.z())}));
         worst = std::max(worst, std::fabs(*it - rho));
         integral += *it * dx * dx * dx;
         const double sum = left->tree().getValue(it.getCoord()) + right->tree().getValue(it.getCoord());
