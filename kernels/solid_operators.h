@@ -227,6 +227,20 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             addMoment(a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib);
         });
     const Vec3 ghostOffset = wallGhostVelocityOffset(vi, wallNormal);
+    // The linear fit's rows from the first three moments; false where they are ill-conditioned.
+    auto linearRows = [&](SolidOperatorRows& out) {
+        double L[9];
+        for (int r = 0, k = 0; r < 3; ++r)
+            for (int c = 0; c <= r; ++c, ++k) L[r * 3 + c] = L[c * 3 + r] = double(A[k]) / double(S);
+        if (!choleskyInPlace(L, 3, double(kLinearFitMinPivot))) return false;
+        for (int row = 0; row < 3; ++row) {
+            double e[3] = {};
+            e[row] = 1.0;
+            choleskySolve(L, 3, e);
+            for (int c = 0; c < 3; ++c) out.r[row][c] = float(e[c] / (double(S) * double(h)));
+        }
+        return true;
+    };
     if (S > 0.0f) {
         double M[81];
         for (int r = 0, k = 0; r < 9; ++r)
@@ -235,35 +249,17 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         // The normalised moments of a full neighbourhood are near 1 and the ridge keeps every
         // quadratic pivot above 1e-3, so a pivot below half of that is a direction without spread
         // (a sheet one particle thick), where the fit's weights would have no bound.
-        int n = 0;
         if (ownMembers >= kMinQuadraticFitMembers && choleskyInPlace(M, 9, 0.5 * double(kSolidOperatorRidge))) {
-            n = 9;
-        } else {
-            for (int r = 0, k = 0; r < 9; ++r)
-                for (int c = 0; c <= r; ++c, ++k)
-                    if (r < 3) M[r * 3 + c] = M[c * 3 + r] = double(A[k]) / double(S);
-            if (choleskyInPlace(M, 3, double(kLinearFitMinPivot))) n = 3;
-        }
-        for (int row = 0; row < 3 && n > 0; ++row) {
-            double e[9] = {};
-            e[row] = 1.0;
-            choleskySolve(M, n, e);  // row `row` of the inverse (A is symmetric)
-            for (int c = 0; c < n; ++c) B.r[row][c] = float(e[c] / (double(S) * double(h)));
-        }
-        if (n == 0)  // too few neighbours, or too flat a set, to fit: the uncorrected weights
-            for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (a.kernel.secondMoment * h);
-        // The linear fit beside the quadratic one, for the gain cap below.
-        if (n == 9) {
-            for (int r = 0, k = 0; r < 9; ++r)
-                for (int c = 0; c <= r; ++c, ++k)
-                    if (r < 3) M[r * 3 + c] = M[c * 3 + r] = double(A[k]) / double(S);
-            hasLinear = choleskyInPlace(M, 3, double(kLinearFitMinPivot));
-            for (int row = 0; row < 3 && hasLinear; ++row) {
-                double e[3] = {};
+            for (int row = 0; row < 3; ++row) {
+                double e[9] = {};
                 e[row] = 1.0;
-                choleskySolve(M, 3, e);
-                for (int c = 0; c < 3; ++c) BL.r[row][c] = float(e[c] / (double(S) * double(h)));
+                choleskySolve(M, 9, e);  // row `row` of the inverse (A is symmetric)
+                for (int c = 0; c < 9; ++c) B.r[row][c] = float(e[c] / (double(S) * double(h)));
             }
+            hasLinear = linearRows(BL);  // beside the quadratic fit, for the gain cap below
+        } else if (!linearRows(B)) {
+            // too few neighbours, or too flat a set, to fit: the uncorrected weights
+            for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (a.kernel.secondMoment * h);
         }
     }
     Mat3 G = zeroMat3(), GL = zeroMat3();
