@@ -103,6 +103,7 @@ int cmdCheck(const CommonOptions& o) {
     for (const Backend b : {Backend::Cpu, Backend::Cuda}) {
         e = estimateCost(sim, b, scene.simulation.fps, scene.simulation.frames);
         estimate["first_time_step_s"] = e.firstTimeStep;
+        estimate["first_time_step_bound"] = e.firstBound;
         estimate["steps_per_frame"] = std::lround(e.stepsPerFrame);
         estimate["steps"] = std::lround(e.steps);
         estimate[backendName(b)] = {{"seconds_per_step", e.secondsPerStep}, {"wall_s", e.wallSeconds},

@@ -17,6 +17,7 @@ constexpr double kGpuStepFloorSeconds = 1.5e-4;
 CostEstimate estimateCost(Simulation& sim, Backend backend, double fps, int frames) {
     CostEstimate e;
     e.firstTimeStep = sim.chooseTimeStep();
+    e.firstBound = sim.lastStepBound();
     e.stepsPerFrame = 1.0 / (fps * e.firstTimeStep);
     e.steps = e.stepsPerFrame * frames;
     double perParticle = 0.0;  // s per particle-step
@@ -42,8 +43,8 @@ std::string formatDuration(double seconds) {
 
 std::string manyStepsWarning(const CostEstimate& e) {
     return "one frame needs " + std::to_string(std::lround(e.stepsPerFrame)) + " steps (a time step of " +
-           formatNumber(e.firstTimeStep) +
-           " s at the start): a value that shortens the step is likely mistyped (simulation.gravity, "
+           formatNumber(e.firstTimeStep) + " s at the start, set by the " + e.firstBound +
+           " bound): a value that shortens the step is likely mistyped (simulation.gravity, "
            "a speed of sound or stiffness, a velocity, particle_spacing)";
 }
 

@@ -11,6 +11,7 @@ namespace mmsim {
 
 struct CostEstimate {
     double firstTimeStep = 0.0;  // s, what the limits allow in the initial state
+    std::string firstBound;      // the limit that sets it ("cfl", "force", ...)
     double stepsPerFrame = 0.0;
     double steps = 0.0;           // over the frames asked for
     double secondsPerStep = 0.0;

@@ -140,9 +140,10 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     // steps shows at once, not after hours.
     const CostEstimate cost =
         estimateCost(sim, options.backend, scene.simulation.fps, lastFrame - std::max(result.resumedFrom, 0));
-    spdlog::info("estimate: {} steps ({} a frame, time step {} s at the start), about {} on this backend",
+    spdlog::info("estimate: {} steps ({} a frame, time step {} s at the start, set by the {} bound), about {} on "
+                 "this backend",
                  std::lround(cost.steps), std::lround(cost.stepsPerFrame), formatNumber(cost.firstTimeStep),
-                 formatDuration(cost.wallSeconds));
+                 cost.firstBound, formatDuration(cost.wallSeconds));
     if (cost.stepsPerFrame > kManyStepsPerFrame) spdlog::warn("{}", manyStepsWarning(cost));
 
     std::vector<std::string> materialNames;
@@ -239,6 +240,7 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         result.stepSeconds += secondsSince(frameStart);
         result.stats = sim.stats();
         result.steps = sim.stats().steps - stepsAtStart;
+        result.stepBounds = sim.stepBounds();
         if (!reached) {
             // A signal: the state between frames goes into the checkpoint of the last frame
             // written; a resume steps on from it exactly as this run would have.

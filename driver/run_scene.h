@@ -3,6 +3,7 @@
 // asked for, checkpoints on its cadence and stops cleanly on a signal. The layer between the
 // solver and the command line; io/ holds only the formats it writes.
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,7 @@ struct RunResult {
     int framesWritten = 0;
     StepStats stats;       // of the whole simulation, across resumes
     long long steps = 0;   // taken by this run
+    std::map<std::string, long long> stepBounds;  // this run's steps by the bound that set them
     double wallSeconds = 0.0, stepSeconds = 0.0;
     int particles = 0, boundaryParticles = 0;
     std::vector<std::string> files;

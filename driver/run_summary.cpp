@@ -50,6 +50,7 @@ nlohmann::json runSummary(const Scene& scene, const RunOptions& options, const R
                     {"scene_frames", scene.simulation.frames}}},
         {"steps", {{"this_run", r.steps}, {"total", s.steps}}},
         {"dt_s", {{"min", s.dtMin}, {"mean", s.steps > 0 ? s.dtSum / double(s.steps) : 0.0}, {"max", s.dtMax}}},
+        {"steps_set_by", r.stepBounds},
         {"particles", r.particles},
         {"boundary_particles", r.boundaryParticles},
         {"wall_s", r.wallSeconds},

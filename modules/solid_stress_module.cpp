@@ -87,18 +87,18 @@ void SolidStressModule::addForces(StepContext& ctx) {
     parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
 }
 
-float SolidStressModule::maxTimeStep(const StepContext& ctx) const {
+Module::StepBound SolidStressModule::maxTimeStep(const StepContext& ctx) const {
     const int n = ctx.particles.size();
-    float dt = std::numeric_limits<float>::infinity();
+    StepBound bound;
     if (anyQuadraticFit_ && waveRate_.size() >= std::size_t(n)) {
         const float rate = reduceMax(ctx.backend, waveRate_.data(), n);
-        if (rate > 0.0f) dt = cfl_ * kSolidWaveStepFactor / rate;
+        if (rate > 0.0f) bound = {cfl_ * kSolidWaveStepFactor / rate, "quadratic_fit_waves"};
     }
     if (anyArtificialStress_ && artificialRate_.size() >= std::size_t(n)) {
         const float rate = reduceMax(ctx.backend, artificialRate_.data(), n);
-        if (rate > 0.0f) dt = std::min(dt, cfl_ / rate);
+        if (rate > 0.0f && cfl_ / rate < bound.dt) bound = {cfl_ / rate, "artificial_stress"};
     }
-    return dt;
+    return bound;
 }
 
 namespace {

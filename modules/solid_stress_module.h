@@ -25,7 +25,7 @@ public:
     /// After the pressures: the stress update, artificial stress.
     void computeState(StepContext& ctx) override;
     void addForces(StepContext& ctx) override;
-    float maxTimeStep(const StepContext& ctx) const override;
+    StepBound maxTimeStep(const StepContext& ctx) const override;
     std::size_t scratchBytesPerParticle() const override;
 
 private:

@@ -51,10 +51,10 @@ void WcsphModule::addForces(StepContext& ctx) {
     parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration(i, args); });
 }
 
-float WcsphModule::maxTimeStep(const StepContext& ctx) const {
+Module::StepBound WcsphModule::maxTimeStep(const StepContext& ctx) const {
     if (maxKinematicViscosity_ <= 0.0f) return Module::maxTimeStep(ctx);
     const float h = 0.5f * ctx.kernel.H;
-    return 0.125f * h * h / maxKinematicViscosity_;
+    return {0.125f * h * h / maxKinematicViscosity_, "viscosity"};
 }
 
 ModuleSpec wcsphModuleSpec() {

@@ -15,7 +15,7 @@ public:
     void computeState(StepContext& ctx) override;
     void addForces(StepContext& ctx) override;
     /// Viscous limit 0.125 h^2 / nu (Monaghan 1992); the CFL and force limits are the solver's.
-    float maxTimeStep(const StepContext& ctx) const override;
+    StepBound maxTimeStep(const StepContext& ctx) const override;
     std::size_t scratchBytesPerParticle() const override { return sizeof(float); }
 
 private:

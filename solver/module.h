@@ -48,13 +48,18 @@ struct StepContext {
 
 class Module {
 public:
+    struct StepBound {
+        float dt = std::numeric_limits<float>::infinity();
+        const char* name = "";
+    };
     virtual ~Module() = default;
     virtual void computeKinematics(StepContext&) {}
     virtual void computeState(StepContext&) {}
     virtual void addForces(StepContext&) {}
     virtual void endStep(StepContext&) {}
-    /// The largest time step this module's physics allows (viscous, elastic-wave).
-    virtual float maxTimeStep(const StepContext&) const { return std::numeric_limits<float>::infinity(); }
+    /// The largest time step this module's physics allows (viscous, elastic-wave), and the name
+    /// of that bound, under which a run's summary counts the steps it set.
+    virtual StepBound maxTimeStep(const StepContext&) const { return {}; }
     /// Explicit diffusion (heat, phase) whose stable step is shorter than the motion's runs in
     /// substeps of at most this length after endStep, so that it does not shorten the step.
     virtual float maxDiffusionStep(const StepContext&) const { return std::numeric_limits<float>::infinity(); }

@@ -213,10 +213,18 @@ float Simulation::chooseTimeStep() {
              "): " + describeWorst("rho / rho0 - 1", compression_));
     const float h = 0.5f * kernel_.H;
     float dt = limits_.dtMax;
-    dt = std::min(dt, limits_.cfl * h / (maxSignalSpeed_ + vmax));
-    if (amax > 0.0f) dt = std::min(dt, limits_.forceFactor * std::sqrt(h / amax));
+    const char* bound = "dt_max";
+    auto take = [&](float limit, const char* name) {
+        if (limit < dt) dt = limit, bound = name;
+    };
+    take(limits_.cfl * h / (maxSignalSpeed_ + vmax), "cfl");
+    if (amax > 0.0f) take(limits_.forceFactor * std::sqrt(h / amax), "force");
     const StepContext ctx = context(0.0f);
-    for (const auto& m : modules_) dt = std::min(dt, m.module->maxTimeStep(ctx));
+    for (const auto& m : modules_) {
+        const Module::StepBound b = m.module->maxTimeStep(ctx);
+        take(b.dt, b.name);
+    }
+    lastStepBound_ = bound;
     if (dt < limits_.dtMin)
         fail("the time step collapsed to " + formatNumber(dt) + " s (floor simulation.dt_min = " +
              formatNumber(limits_.dtMin) + " s); largest speed " + formatNumber(vmax) + " m/s, largest acceleration " +
@@ -280,6 +288,7 @@ bool Simulation::advanceTo(double t, const volatile int* stop) {
     while (time_ < t) {
         const double remaining = t - time_;
         double dt = chooseTimeStep();
+        ++stepBounds_[lastStepBound_];
         // Land on t exactly: take the remainder when it fits, and split the last two steps
         // evenly rather than leave a sliver of a step at the end.
         const bool last = remaining <= dt * (1.0 + 1e-6);

@@ -92,6 +92,10 @@ public:
 
     double time() const { return time_; }
     const StepStats& stats() const { return stats_; }
+    /// How many of advanceTo's steps each bound of chooseTimeStep set ("cfl", "force", "dt_max",
+    /// a module's "viscosity", ...) since construction, and the bound the last call took.
+    const std::map<std::string, long long>& stepBounds() const { return stepBounds_; }
+    const char* lastStepBound() const { return lastStepBound_; }
     /// The particles' kinetic, gravitational and elastic energy now (a host copy: per frame).
     Energy energy() const { return measureEnergy(particles_, gravity_, shearModulus_); }
     ParticleStore& particles() { return particles_; }
@@ -132,6 +136,8 @@ private:
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<ActiveModule> modules_;
+    std::map<std::string, long long> stepBounds_;
+    const char* lastStepBound_ = "";
     std::vector<Module*> forceOrder_;  // by ForceRole: Writes, Adds, Constrains
     DeviceArray<float> restDensity_;                   // per material, kg/m^3
     std::vector<float> shearModulus_;                  // per material, Pa; 0 for liquids

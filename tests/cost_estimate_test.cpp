@@ -36,4 +36,6 @@ TEST_CASE("a frame of more than 1e5 steps is named with the values that cause it
     const std::string warning = manyStepsWarning(e);
     CHECK(warning.find("steps") != std::string::npos);
     CHECK(warning.find("speed of sound") != std::string::npos);
+    CHECK(e.firstBound == "cfl");  // the sound speed's bound, named in the warning
+    CHECK(warning.find("set by the cfl bound") != std::string::npos);
 }

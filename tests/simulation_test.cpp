@@ -51,6 +51,34 @@ TEST_CASE("advanceTo lands on frame times exactly, within the step limits", "[un
     }
     CHECK(sim.stats().dtMax <= cflLimit * 1.0001);
     CHECK(sim.stats().steps >= long(0.03 / cflLimit));
+    // Every step is counted under the bound that set it: here the sound speed's, then, once
+    // the blocks collide, possibly the acceleration's; never dt_max (3e-4 s against 2.4e-4).
+    long long counted = 0;
+    for (const auto& [bound, steps] : sim.stepBounds()) {
+        INFO(bound);
+        CHECK((bound == "cfl" || bound == "force"));
+        counted += steps;
+    }
+    CHECK(counted == sim.stats().steps);
+    CHECK(sim.stepBounds().at("cfl") > 0);
+}
+
+TEST_CASE("a step bound from a module is counted under its name", "[unit][solver]") {
+    // Laminar viscosity 0.05 m^2/s: 0.125 h^2 / nu = 4.2e-4 s at h = 1.3 cm, under the sound
+    // speed's 0.4 h / c0 = 5.2e-3 s (c0 = 1 m/s) and dt_max.
+    json j = json::parse(R"({
+      "name": "viscous",
+      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "materials": {"honey": {"kind": "fluid", "density": 1000, "speed_of_sound": 1, "viscosity": 0.05}},
+      "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.05, 0.05, 0.05], "material": "honey"}]
+    })");
+    Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
+    sim.initialize();
+    sim.chooseTimeStep();
+    CHECK(std::string(sim.lastStepBound()) == "viscosity");
+    sim.advanceTo(0.01);
+    REQUIRE(sim.stepBounds().size() == 1);
+    CHECK(sim.stepBounds().at("viscosity") == sim.stats().steps);
 }
 
 TEST_CASE("colliding blocks conserve linear momentum", "[unit][solver]") {
