@@ -42,7 +42,7 @@ inline KernelParams makeKernelParams(float supportRadius, KernelShape shape = Ke
 /// The default support H / spacing: 2.6 for the cubic spline; for Wendland C2 the same width
 /// (second moment, 0.075 H^2 against H^2 / 15), 2.6 sqrt(1.125) = 2.76, rounded to 2.8, which
 /// still holds the 81 lattice neighbours. At 2.6 Wendland C2's lattice gradient is 2.1 % low
-/// and a hydrostatic tank stirs itself to 0.1 m/s within 0.4 s (README, Kernels).
+/// and a hydrostatic tank stirs itself to 0.1 m/s within 0.4 s (README, The method, as implemented: Kernel).
 inline double defaultSupportRatio(KernelShape shape) { return shape == KernelShape::WendlandC2 ? 2.8 : 2.6; }
 
 /// The smoothing kernel W(r).
