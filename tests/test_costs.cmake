@@ -1,13 +1,13 @@
 # Read by ctest after the discovered tests. ctest -j starts the costliest tests first, so that
 # no long case is left running alone at the end while other cores idle. Its own record of test
 # times (Testing/Temporary/CTestCostData.txt) cannot hold names with spaces, so the validation
-# cases carry their cost here: rough seconds on two cores, CI-sized (2026-12-16).
+# cases carry their cost here: rough seconds on two cores, CI-sized (2026-12-16; the tank 2026-12-18, on both kernels).
 set(mmsim_test_costs
   "^granular column" 135
   "^a rotating elastic cube" 130
   "^cantilever" 115
   "^a solid ball of phase" 105
-  "^hydrostatic tank" 60
+  "^hydrostatic tank" 130
   "^liquids that mix" 35
   "^dam break" 45
   "^an elastic block dropped" 40
