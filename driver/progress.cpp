@@ -26,8 +26,8 @@ void ProgressReporter::report(const FrameProgress& p) {
     const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
     switch (mode_) {
         case Mode::Lines:
-            spdlog::info("frame {}/{}  t = {:.4f} s  {} steps  {:.3f} ms/step  ETA {:.0f} s", p.frame, p.lastFrame,
-                         p.time, p.steps, p.msPerStep, eta);
+            spdlog::info("frame {}/{}  t = {:.4f} s  {} steps (set by {})  {:.3f} ms/step  ETA {:.0f} s", p.frame,
+                         p.lastFrame, p.time, p.steps, p.stepBound, p.msPerStep, eta);
             break;
         case Mode::Alf:
             std::printf("ALF_PROGRESS %d%%\n", int(100.0 * fraction));

@@ -12,6 +12,7 @@ struct FrameProgress {
     double time = 0.0;                             // s of simulated time
     long long steps = 0;                           // in this frame
     double msPerStep = 0.0;
+    std::string stepBound;                         // the bound that set most of this frame's steps
 };
 
 class ProgressReporter {

@@ -235,6 +235,7 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     const int every = scene.output.checkpointEvery;
     for (int frame = startFrame + 1; frame <= lastFrame; ++frame) {
         const auto frameStart = std::chrono::steady_clock::now();
+        const std::map<std::string, long long> boundsBefore = sim.stepBounds();
         const bool reached = sim.advanceTo(double(frame) / scene.simulation.fps, options.stop);
         synchronize(options.backend);
         result.stepSeconds += secondsSince(frameStart);
@@ -254,7 +255,15 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         stepsBefore = sim.stats().steps;
         writeFrame(frame);
         if (every > 0 && frame % every == 0) writeCheckpointAfter(frame);
-        const FrameProgress progress{frame, lastFrame, startFrame, sim.time(), steps, steps > 0 ? ms / double(steps) : 0.0};
+        std::string bound;  // the one that set most of this frame's steps
+        long long most = 0;
+        for (const auto& [name, count] : sim.stepBounds()) {
+            const auto before = boundsBefore.find(name);
+            const long long inFrame = count - (before == boundsBefore.end() ? 0 : before->second);
+            if (inFrame > most) most = inFrame, bound = name;
+        }
+        const FrameProgress progress{frame, lastFrame, startFrame, sim.time(), steps,
+                                     steps > 0 ? ms / double(steps) : 0.0, bound};
         if (options.onFrame) options.onFrame(progress);
     }
     if (lastCheckpoint != lastFrame && lastFrame > startFrame) writeCheckpointAfter(lastFrame);

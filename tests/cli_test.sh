@@ -72,7 +72,9 @@ grep -q '"warning": "one frame needs' "$work/stdout" || { echo "FAIL: check does
 timeout -s INT 10 "$mmsim" run "$work/small.json" -o "$work/slow" --set materials.water.speed_of_sound=80000 >/dev/null 2>"$work/stderr"
 expect_stderr "one frame needs" "run warns of 1.5e5 steps a frame at the start"
 
-expect 0 "run" -- "$mmsim" run "$work/small.json" -o "$work/run" --backend cpu
+expect 0 "run" -- "$mmsim" run "$work/small.json" -o "$work/run" --backend cpu --progress lines
+expect_stderr "frame 3/3 .* steps (set by cfl)" "each frame's log line names the bound that set its steps"
+grep -q '"steps_set_by": {' "$work/run/run.json" || { echo "FAIL: run.json has no steps_set_by"; failures=$((failures + 1)); }
 n=$(ls "$work/run" | grep -c '^small\.[0-9]\{4\}\.h5$')
 [ "$n" -eq 4 ] || { echo "FAIL: run wrote $n frames, expected 4 (0..3)"; failures=$((failures + 1)); }
 ls -a "$work/run" | grep -q tmp && { echo "FAIL: temporary files left"; failures=$((failures + 1)); }
