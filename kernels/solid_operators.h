@@ -62,10 +62,12 @@ constexpr float kLinearFitMinPivot = 0.03f;
 constexpr float kQuadraticFitGainCap = 7.5f;
 
 /// The elastic time-step bound dt <= cfl kSolidWaveStepFactor / max_i (c_P sum_j |w_ij|).
-/// The fastest elastic mode of the discrete operators is at most omega = c_P max_i sum_j |w_ij|
-/// (a row-sum bound on the gradient and its adjoint), and leapfrog is stable for omega dt <= 2;
-/// at the default cfl 0.4 the factor 4 takes 0.8 of that.
-constexpr float kSolidWaveStepFactor = 4.0f;
+/// The fastest elastic mode of the discrete operators is at most about omega = c_P max_i
+/// sum_j |w_ij| (a row-sum estimate on the gradient and its adjoint), and leapfrog is stable
+/// for omega dt <= 2, which the factor 5 takes at the default cfl 0.4. With the gain capped
+/// that step is at least 2/3 of the sound speed's, cfl h / c_P; the estimate is loose by more
+/// than 1.5 where it binds (README, Solids: the spinning cube is stable at 1.9 times it).
+constexpr float kSolidWaveStepFactor = 5.0f;
 
 /// The artificial stress follows the stress weighed by f^4 (or f^4 - 1), so where a pair in
 /// tension closes in it stiffens the body by about 1 + eps f^4, and its waves run at

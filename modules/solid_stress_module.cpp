@@ -129,8 +129,8 @@ ModuleSpec solidStressModuleSpec() {
                            "`sph`: the paper's SPH sums. `quadratic_fit`: quadratic moving-least-squares gradient and "
                            "its adjoint force, exact for spin and bending at edges and corners (rotating cube, "
                            "cantilever 3.9 %); walls take part in the fit as a free-slip mirror while in contact; "
-                           "its gain capped at corners; the jelly at 8 mm at 1.24 times the steps of `sph` "
-                           "(README, Solids)"),
+                           "its gain capped at corners, so that it takes at most 1.5 times the steps of `sph` (README, "
+                           "Solids)"),
                  {"elastic", "plastic"}),
         // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
         forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),

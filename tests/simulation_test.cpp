@@ -1,6 +1,8 @@
 // The step loop: exact frame times, time-step limits, conservation, failure detection.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "solver/errors.h"
 #include "tests/validation_support.h"
@@ -79,6 +81,31 @@ TEST_CASE("a step bound from a module is counted under its name", "[unit][solver
     sim.advanceTo(0.01);
     REQUIRE(sim.stepBounds().size() == 1);
     CHECK(sim.stepBounds().at("viscosity") == sim.stats().steps);
+}
+
+TEST_CASE("a body on the quadratic fit takes at most 1.5 times the steps of the sph operators", "[unit][solver][solid]") {
+    // The fit's wave bound 5 cfl / (c_P gain / h), its gain capped at 7.5 (a lattice's edges),
+    // against the sound speed's cfl h / c_P that sets the step on `sph`.
+    auto firstStep = [](const char* operators) {
+        json j = json::parse(R"({
+          "name": "block",
+          "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+          "materials": {"jelly": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3,
+                                  "artificial_stress": 0}},
+          "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "material": "jelly"}]
+        })");
+        j["materials"]["jelly"]["stress_operators"] = operators;
+        Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
+        sim.initialize();
+        const float dt = sim.chooseTimeStep();
+        return std::make_pair(dt, std::string(sim.lastStepBound()));
+    };
+    const auto [fit, fitBound] = firstStep("quadratic_fit");
+    const auto [sph, sphBound] = firstStep("sph");
+    CHECK(fitBound == "quadratic_fit_waves");
+    CHECK(sphBound == "cfl");
+    CHECK(sph / fit <= 1.5f * (1.0f + 1e-4f));
+    CHECK(sph / fit > 1.4f);  // the edges reach the cap
 }
 
 TEST_CASE("colliding blocks conserve linear momentum", "[unit][solver]") {
