@@ -12,15 +12,19 @@
 # puts the table into ACCURACY.md.
 #   scripts/stability_sweep.sh [cpu|cuda] [MMSIM]      (default: cpu, build/mmsim)
 # Environment: SWEEP_CASES (names, default all), SWEEP_LIMIT_S (600 per case), SWEEP_THREADS,
-# COMMIT (recorded with each case; default: git's HEAD).
+# COMMIT (recorded with each case; default: git's HEAD), SWEEP_RUNS=DIR (keep each case's run
+# folder there), SWEEP_JUDGE_ONLY=1 (judge the folders an earlier run kept in SWEEP_RUNS, with
+# no new runs: for a GPU node whose python3 has no h5py; the backend argument must match).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 backend=${1:-cpu}
 mmsim=${2:-build/mmsim}
 limit=${SWEEP_LIMIT_S:-600}
-[ -x "$mmsim" ] || { echo "stability_sweep: no mmsim at $mmsim (scripts/build.sh)" >&2; exit 66; }
+[ "${SWEEP_JUDGE_ONLY:-0}" = 1 ] || [ -x "$mmsim" ] || { echo "stability_sweep: no mmsim at $mmsim (scripts/build.sh)" >&2; exit 66; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+runs=${SWEEP_RUNS:-$work}
+mkdir -p "$runs"
 out=docs/accuracy/sweep_$backend.jsonl
 commit=${COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unknown)}
 mkdir -p docs/accuracy
@@ -68,6 +72,8 @@ cases=(
   "nu_0.45|cube|materials.body.poisson_ratio=0.45"
   "nu_0.499|cube|materials.body.poisson_ratio=0.499"
   "impact_20mps|cube|sources.0.velocity=[0,-20,0]"
+  "impact_5mps_fit|cube|sources.0.velocity=[0,-5,0] materials.body.stress_operators=quadratic_fit"
+  "impact_10mps_fit|cube|sources.0.velocity=[0,-10,0] materials.body.stress_operators=quadratic_fit"
   "spin_60radps|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20]"
   "spacing_2x|cube|simulation.particle_spacing=0.02"
   "spacing_half|cube|simulation.particle_spacing=0.005"
@@ -84,12 +90,19 @@ for c in "${cases[@]}"; do
   [ -z "${SWEEP_CASES:-}" ] || [[ "$want" == *" $name "* ]] || continue
   args=()
   for s in $sets; do args+=(--set "$s"); done
-  dir=$work/$name
-  start=$(date +%s.%N)
-  timeout "$limit" "$mmsim" run "$work/$scene.json" -o "$dir" --backend "$backend" "${args[@]}" \
-    ${SWEEP_THREADS:+--threads $SWEEP_THREADS} --progress none >"$work/$name.log" 2>&1
-  rc=$?
-  wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+  dir=$runs/$name
+  if [ "${SWEEP_JUDGE_ONLY:-0}" != 1 ]; then
+    start=$(date +%s.%N)
+    timeout "$limit" "$mmsim" run "$work/$scene.json" -o "$dir" --backend "$backend" "${args[@]}" \
+      --set output.grids=[] ${SWEEP_THREADS:+--threads $SWEEP_THREADS} --progress none >"$runs/$name.log" 2>&1
+    echo "$? $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')" >"$runs/$name.exit"
+  fi
+  [ -f "$runs/$name.exit" ] || continue
+  read -r rc wall <"$runs/$name.exit"
+  if ! /usr/bin/python3 -c 'import h5py' 2>/dev/null; then
+    echo "stability_sweep: $name: exit $rc in $wall s; no h5py to judge it here (SWEEP_JUDGE_ONLY)" >&2
+    continue
+  fi
   /usr/bin/python3 - "$name" "$scene" "$sets" "$rc" "$wall" "$dir" "$backend" "$out" "$commit" <<'PY'
 import datetime, glob, json, math, sys
 import h5py
