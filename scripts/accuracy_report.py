@@ -24,6 +24,8 @@ CASES = {
     "hydrostatic": ("Hydrostatic tank", "the pressure rho0 g (H - y), 0.3 s settled, averaged over 0.2 s"),
     "dam_break": ("Dam-break front", "Martin & Moyce (1952), n^2 = 2, six points up to Z = 5"),
     "cantilever": ("Cantilever period", "Euler-Bernoulli's first bending mode, a 2 cm beam 10 times as long"),
+    "rotating_cube": ("Rotating elastic cube (paper figure 3)",
+                      "its own rigid motion (Kabsch): a 10 cm cube spun at 2 turns a second, after 3 turns"),
     "column_a0.9": ("Granular column collapse, a = 0.9",
                     "Lube et al. (2004): run-out 1.24 a, the scene's column and E, at rest at 0.8 s"),
     "column_a2.0": ("Granular column collapse, a = 2.0",

@@ -11,12 +11,13 @@
 // validation section.
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include <Eigen/Dense>
 
 #include "modules/solid_stress_module.h"
-#include "tests/validation_support.h"
+#include "tests/study_support.h"
 
 using namespace mmsim;
 
@@ -31,6 +32,7 @@ struct CubeState {
 
 struct SpinRecord {
     CubeState afterFirstTurn, atEnd;
+    test::StudyRun run;  // its error: the corners' shift after the last turn, in the cube's sides
 };
 
 std::ostream& operator<<(std::ostream& out, const CubeState& s) {
@@ -38,15 +40,18 @@ std::ostream& operator<<(std::ostream& out, const CubeState& s) {
                << " Pa";
 }
 
-SpinRecord spinCube(bool jaumann, double omega, int turns) {
+SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, double cfl = 0.4) {
+    const auto start = std::chrono::steady_clock::now();
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "rotating_cube",
-      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+      "simulation": {"fps": 100, "frames": 1, "gravity": [0, 0, 0]},
       "materials": {"cube": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3,
                             "stress_operators": "quadratic_fit"}},
       "sources": [{"shape": "box", "min": [-0.05, -0.05, -0.05], "max": [0.05, 0.05, 0.05], "material": "cube"}]
     })");
     j["sources"][0]["angular_velocity"] = {0.0, 0.0, omega};
+    j["simulation"]["particle_spacing"] = dx;
+    j["simulation"]["cfl"] = cfl;
     SimulationSetup setup = buildSetup(parseScene(j), Backend::Cpu);
     for (SolidMaterial& s : setup.solids) s.jaumann = jaumann ? 1 : 0;
     Simulation sim(setup);
@@ -89,7 +94,7 @@ SpinRecord spinCube(bool jaumann, double omega, int turns) {
         const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
         double sum = 0.0;
         for (uint32_t id : corners) sum += ((now[id] - c) - R * (initial[id] - c0)).norm();
-        return sum / double(corners.size()) / 0.01;
+        return sum / double(corners.size()) / dx;
     };
     auto state = [&]() {
         const std::vector<float> s = sim.particles().downloadFloats(field::stress);
@@ -112,6 +117,8 @@ SpinRecord spinCube(bool jaumann, double omega, int turns) {
         std::cout << "measured: " << (jaumann ? "with" : "without") << " Jaumann, turn " << turn << ": " << record.atEnd
                   << std::endl;
     }
+    record.run = {long(sim.particles().size()), long(sim.stats().steps), test::secondsSince(start),
+                  record.atEnd.cornerShift * dx / 0.1};
     return record;
 }
 
@@ -139,4 +146,13 @@ TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Ja
     CHECK(with.atEnd.cornerShift < 1.0);
     CHECK(without.atEnd.cornerShift > test::ciOrFull(0.5, 1.0));
     CHECK(without.atEnd.cornerShift > 2.0 * with.atEnd.cornerShift);
+}
+
+TEST_CASE("study: rotating cube's corners against its rigid motion", "[.study]") {
+    // The CI cube (10 cm, 2 turns a second) from 5 to 40 particles a side, 3 turns.
+    const double omega = 4.0 * 3.14159265358979;
+    for (const double dx : test::studyLadder(0.02))
+        for (const double cfl : test::studyCfls())
+            test::reportStudy("rotating_cube", "corners' distance from the rigid motion / side", "1", dx, cfl,
+                              spinCube(true, omega, 3, dx, cfl).run);
 }
