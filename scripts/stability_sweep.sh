@@ -72,6 +72,8 @@ cases=(
   "nu_0.45|cube|materials.body.poisson_ratio=0.45"
   "nu_0.499|cube|materials.body.poisson_ratio=0.499"
   "impact_20mps|cube|sources.0.velocity=[0,-20,0]"
+  "E_1e9_fit|cube|materials.body.youngs_modulus=1e9 materials.body.stress_operators=quadratic_fit"
+  "E_2e11_steel_fit|cube|materials.body.youngs_modulus=2e11 materials.body.density=7850 materials.body.stress_operators=quadratic_fit"
   "impact_5mps_fit|cube|sources.0.velocity=[0,-5,0] materials.body.stress_operators=quadratic_fit"
   "impact_10mps_fit|cube|sources.0.velocity=[0,-10,0] materials.body.stress_operators=quadratic_fit"
   "spin_60radps|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20]"
