@@ -52,9 +52,9 @@ constexpr float kSolidOperatorRidge = 1e-3f;
 /// the quadratic terms, and the weights grow without bound (tests/solid_operators_test.cpp).
 constexpr int kMinQuadraticFitMembers = 12;
 
-/// The linear fit is taken where every squared pivot of its normalised moments is at least this:
-/// a full neighbourhood's are about 0.3 (the kernel's second moment), so its weights are within
-/// about ten times a full one's.
+/// The fit is taken where every squared pivot of the linear fit's normalised moments is at least
+/// this: a full neighbourhood's are about 0.3 (the kernel's second moment), so the linear
+/// weights, which the gain cap blends in, are within about ten times a full one's.
 constexpr float kLinearFitMinPivot = 0.03f;
 
 /// The largest gain h sum_j |w_ij| the quadratic fit keeps. A lattice's interior particles have
@@ -177,9 +177,8 @@ struct SolidOperatorArgs {
 /// The fit's rows B_i, the velocity gradient and c_P sum_j |w_ij| of particle i: the operator's
 /// gain times the wave speed bounds the fastest elastic frequency the particle takes part in. Where the nine-term
 /// fit is not determined (fewer than kMinQuadraticFitMembers neighbours of its body, or a set
-/// without spread in some direction) the linear fit is used (the corrected gradient of Bonet &
-/// Lok); where that is ill-conditioned too, the uncorrected weights w_ij = V_j W_ij d_ij / (M h),
-/// M = int W (x / h)^2 dV: the gradient a full neighbourhood reads exactly, a sparse one less.
+/// without spread in some direction) the uncorrected weights w_ij = V_j W_ij d_ij / (M h) are
+/// used, M = int W (x / h)^2 dV: the gradient a full neighbourhood reads exactly, a sparse one less.
 MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     SolidOperatorRows B{}, BL{};
     bool hasLinear = false;
@@ -250,17 +249,22 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         for (int q = 3; q < 9; ++q) M[q * 9 + q] += double(kSolidOperatorRidge);
         // The normalised moments of a full neighbourhood are near 1 and the ridge keeps every
         // quadratic pivot above 1e-3, so a pivot below half of that is a direction without spread
-        // (a sheet one particle thick), where the fit's weights would have no bound.
-        if (ownMembers >= kMinQuadraticFitMembers && choleskyInPlace(M, 9, 0.5 * double(kSolidOperatorRidge))) {
+        // (a sheet one particle thick), where the fit's weights would have no bound. A set too
+        // flat for the linear fit leaves the quadratic one's linear terms unbounded as well.
+        hasLinear = linearRows(BL);
+        if (hasLinear && ownMembers >= kMinQuadraticFitMembers &&
+            choleskyInPlace(M, 9, 0.5 * double(kSolidOperatorRidge))) {
             for (int row = 0; row < 3; ++row) {
                 double e[9] = {};
                 e[row] = 1.0;
                 choleskySolve(M, 9, e);  // row `row` of the inverse (A is symmetric)
                 for (int c = 0; c < 9; ++c) B.r[row][c] = float(e[c] / (double(S) * double(h)));
             }
-            hasLinear = linearRows(BL);  // beside the quadratic fit, for the gain cap below
-        } else if (!linearRows(B)) {
-            // too few neighbours, or too flat a set, to fit: the uncorrected weights
+        } else {
+            // Too few neighbours, or too flat a set, for the fit: the uncorrected weights, not
+            // the linear fit, whose weights there swing with every move of a neighbour and
+            // with them the force of the stress (a splash's rim blew up on them at 10 m/s).
+            hasLinear = false;
             for (int k = 0; k < 3; ++k) B.r[k][k] = 1.0f / (a.kernel.secondMoment * h);
         }
     }

@@ -5,7 +5,8 @@
 # from twice to a quarter of the base's), each under a time limit, and judges each run:
 #   - exit 0: its energy (kinetic + gravitational + elastic, run.json) never rises more than 5 %
 #     of the energy it started with above the floor (the walls are static: they do no work), and
-#     no particle centre ever lies below the floor's face;
+#     no particle centre over the floor ever lies below its face (spray that left over the
+#     floor's edge falls past it);
 #   - exit 70: stopped with a named cause (run.json's message);
 #   - anything else, a NaN written to a frame, or the time limit: a failure.
 # One JSON line per case goes to docs/accuracy/sweep_<backend>.jsonl; scripts/accuracy_report.py
@@ -76,6 +77,8 @@ cases=(
   "E_2e11_steel_fit|cube|materials.body.youngs_modulus=2e11 materials.body.density=7850 materials.body.stress_operators=quadratic_fit"
   "impact_5mps_fit|cube|sources.0.velocity=[0,-5,0] materials.body.stress_operators=quadratic_fit"
   "impact_10mps_fit|cube|sources.0.velocity=[0,-10,0] materials.body.stress_operators=quadratic_fit"
+  "impact_20mps_fit|cube|sources.0.velocity=[0,-20,0] materials.body.stress_operators=quadratic_fit"
+  "spin_60radps_fit|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20] materials.body.stress_operators=quadratic_fit"
   "spin_60radps|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20]"
   "spacing_2x|cube|simulation.particle_spacing=0.02"
   "spacing_half|cube|simulation.particle_spacing=0.005"
@@ -118,12 +121,15 @@ except (OSError, ValueError):
     run = {}
 row.update(steps=run.get("steps", {}).get("total"), message=run.get("message", ""), device=run.get("device", ""))
 energy = run.get("energy_J", [])
+reach = {"cube": 0.15, "sand": 0.2}.get(scene, math.inf)  # the floor's half width in x and z
 lowest, finite = math.inf, True
 for path in sorted(glob.glob(f"{folder}/sweep.[0-9][0-9][0-9][0-9].h5")):
     with h5py.File(path, "r") as f:
-        y = f["position"][:, 1]
-        finite = finite and bool((abs(f["position"][:]) < 1e30).all())
-        lowest = min(lowest, float(y.min()))
+        x = f["position"][:]
+        finite = finite and bool((abs(x) < 1e30).all())
+        over = (abs(x[:, 0]) < reach) & (abs(x[:, 2]) < reach)
+        if over.any():
+            lowest = min(lowest, float(x[over, 1].min()))
 if energy:
     e0 = energy[0]["total"]
     row["energy_gain"] = max(e["total"] for e in energy) - e0

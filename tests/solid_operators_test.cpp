@@ -1,7 +1,7 @@
 // The solids' velocity gradient (kernels/solid_operators.h) on a particle lattice: exact for a
 // quadratic velocity field at every particle of a block (corners within the gain cap's blend),
-// exact for rigid spin with the gain capped everywhere; bounded weights for
-// a particle torn off a body; and the walls' unilateral contact.
+// exact for rigid spin with the gain capped everywhere; bounded weights for a particle torn off
+// a body and for a sheet one particle thick; and the walls' unilateral contact.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
@@ -174,6 +174,33 @@ TEST_CASE("a particle torn off a body gets weights no larger than a full neighbo
     CHECK(sparse < full);
     // Its gradient is bounded by the field's (under-read, as where neighbours are missing).
     CHECK(largestDifference(sparseGradient, zeroMat3()) < 2.0f * largestDifference(gradientAt(torn), zeroMat3()));
+}
+
+TEST_CASE("a sheet too flat for the linear fit gets weights no larger than a full neighbourhood's", "[unit][solid]") {
+    // A splash's rim: a single layer of particles, 7 x 7, off its plane by +-0.05 spacings in a
+    // checkerboard. Each has 12 or more neighbours, enough for nine terms, and the ridge keeps
+    // the quadratic pivots up, but the normal's linear moment is (0.05 / 1.3)^2 of a full one's:
+    // the fit took it with weights 6.5 times a full neighbourhood's (sum 1430 / m against 220 / m).
+    std::vector<Vec3> points;
+    for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 7; ++j)
+            for (int k = 0; k < 7; ++k) points.push_back(kSpacing * Vec3{float(i - 3), float(j - 3), float(k - 3)});
+    const Vec3 sheet{0.2f, 0.0f, 0.0f};
+    for (int i = -3; i <= 3; ++i)
+        for (int j = -3; j <= 3; ++j)
+            points.push_back(sheet + kSpacing * Vec3{float(i), float(j), ((i + j) % 2 ? 0.05f : -0.05f)});
+    const Operators ops = operatorsOf(points);
+    float full = 0.0f, centre = 0.0f;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const Vec3 x = ops.position[i];
+        if (dot(x, x) == 0.0f) full = ops.waveRate[i];
+        const Vec3 d = x - sheet;
+        if (std::fabs(d.x) < 0.1f * kSpacing && std::fabs(d.y) < 0.1f * kSpacing) centre = ops.waveRate[i];
+    }
+    INFO("sum_j |w_ij|: full neighbourhood " << full << " 1/m, sheet's centre " << centre << " 1/m");
+    REQUIRE(full > 0.0f);
+    CHECK(centre > 0.0f);
+    CHECK(centre < full);
 }
 
 TEST_CASE("walls are in a solid particle's fit while it approaches them or presses on them", "[unit][solid]") {

@@ -11,6 +11,8 @@
 //  - Sliding along the floor at 1 m/s, a block decelerates at mu g under Coulomb friction and
 //    keeps its speed on a frictionless floor: the wall does not shear it. Both sets of
 //    operators are held to it.
+//  - Thrown onto the floor at 20 m/s, a cube on either set of operators keeps every centre
+//    out of it and gains no energy.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
@@ -54,9 +56,11 @@ double meanSpeedX(const Simulation& sim) {
     return sum / double(u.size() / 3);
 }
 
-double lowestHeight(const Simulation& sim) {
+/// The lowest centre over the floor (|x|, |z| < reach); spray that left over its edge falls.
+double lowestHeight(const Simulation& sim, double reach = 1e30) {
     double lowest = 1e30;
-    for (const Vec3& p : test::positionsOf(sim)) lowest = std::min(lowest, double(p.y));
+    for (const Vec3& p : test::positionsOf(sim))
+        if (std::fabs(p.x) < reach && std::fabs(p.z) < reach) lowest = std::min(lowest, double(p.y));
     return lowest;
 }
 
@@ -143,32 +147,40 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
 }
 
 TEST_CASE("an elastic cube thrown onto the floor at 20 m/s keeps every centre out of it", "[validation][solid][wall]") {
-    // The stability sweep's impact case (scripts/stability_sweep.sh) on the `sph` operators: at
-    // 20 m/s the walls' pressure alone let centres 0.64 spacings into the floor; the walls'
-    // cells now keep them out (keepOutOfWalls, kernels/walls.h).
-    nlohmann::json j = nlohmann::json::parse(R"({
-      "name": "thrown_cube",
-      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 5},
-      "materials": {"body": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e5, "poisson_ratio": 0.3}},
-      "sources": [{"shape": "box", "min": [-0.05, 0.01, -0.05], "max": [0.05, 0.11, 0.05], "material": "body",
-                   "velocity": [0, -20, 0]}],
-      "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.15, -0.03, -0.15], "max": [0.15, 0, 0.15],
-                      "friction": 0.3}]
-    })");
-    Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
-    sim.initialize();
-    const double start = sim.energy().total();
-    double lowest = 1e30, most = start;
-    for (int k = 1; k <= 50; ++k) {  // every millisecond to t = 0.05 s, through the impact
-        sim.advanceTo(0.001 * k);
-        lowest = std::min(lowest, lowestHeight(sim));
-        most = std::max(most, sim.energy().total());
+    // The stability sweep's impact case (scripts/stability_sweep.sh). On `sph` at 20 m/s the
+    // walls' pressure alone let centres 0.64 spacings into the floor; the walls' cells now keep
+    // them out (keepOutOfWalls, kernels/walls.h). On the fit the splash's rim, a sheet too flat
+    // for the linear fit, took the quadratic one's unbounded weights and blew up at t = 0.006 s
+    // (10 m/s: 0.016 s); it takes the uncorrected weights now (kernels/solid_operators.h). The
+    // fit's cube splashes: some 450 of its 1,000 particles leave over the floor's edge at up
+    // to 20 m/s (README, Solids), where `sph` holds it together.
+    for (const char* operators : {"sph", "quadratic_fit"}) {
+        nlohmann::json j = nlohmann::json::parse(R"({
+          "name": "thrown_cube",
+          "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 5},
+          "materials": {"body": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e5, "poisson_ratio": 0.3}},
+          "sources": [{"shape": "box", "min": [-0.05, 0.01, -0.05], "max": [0.05, 0.11, 0.05], "material": "body",
+                       "velocity": [0, -20, 0]}],
+          "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.15, -0.03, -0.15], "max": [0.15, 0, 0.15],
+                          "friction": 0.3}]
+        })");
+        j["materials"]["body"]["stress_operators"] = operators;
+        Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
+        sim.initialize();
+        const double start = sim.energy().total();
+        double lowest = 1e30, most = start;
+        for (int k = 1; k <= 50; ++k) {  // every millisecond to t = 0.05 s, through the impact
+            REQUIRE_NOTHROW(sim.advanceTo(0.001 * k));
+            lowest = std::min(lowest, lowestHeight(sim, 0.15));
+            most = std::max(most, sim.energy().total());
+        }
+        MMSIM_MEASURED(operators << ": lowest centre " << lowest << " m; largest energy " << most << " J of " << start
+                                 << " J at the start; " << sim.stats().steps << " steps");
+        CHECK(lowest >= 0.0);
+        // The impact takes energy and the walls do no work: never more than at the start (to
+        // 1e-3, the float sums of some 1,000 particles' energies).
+        CHECK(most <= start * (1.0 + 1e-3));
     }
-    MMSIM_MEASURED("lowest centre " << lowest << " m; largest energy " << most << " J of " << start << " J at the start");
-    CHECK(lowest >= 0.0);
-    // The impact takes energy and the walls do no work: never more than at the start (to 1e-3,
-    // the float sums of some 1,000 particles' energies).
-    CHECK(most <= start * (1.0 + 1e-3));
 }
 
 TEST_CASE("the elastic jelly at 4 mm survives its corner impact with artificial stress", "[.slow][solid][wall]") {
