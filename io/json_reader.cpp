@@ -195,7 +195,10 @@ void ObjectReader::read(const ParameterSpec& spec, ParameterValues& values) {
         case ParameterType::Boolean: values.setNumber(spec.key, boolean(spec.key, fallback != 0.0) ? 1.0 : 0.0); break;
         case ParameterType::Choice:
             values.setChoice(spec.key, spec.required ? choice(spec.key, spec.choices)
-                                                     : choice(spec.key, spec.fallbackChoice, spec.choices));
+                                                     : choice(spec.key,
+                                                              spec.computedChoice ? spec.computedChoice(values)
+                                                                                  : spec.fallbackChoice,
+                                                              spec.choices));
             break;
         case ParameterType::Fractions: fractions(spec, values); break;
     }

@@ -87,17 +87,19 @@ std::vector<const ModuleSpec*> modulesOn(const json& document) {
 void readModuleKeys(ObjectReader& r, const std::vector<const ModuleSpec*>& modules,
                     std::vector<ParameterSpec> ModuleSpec::*keys, const std::string& kind, ParameterValues& values,
                     const std::vector<MaterialConfig>& materials = {}) {
-    for (const ModuleSpec* m : modules)
-        for (const ParameterSpec& p : m->*keys) {
-            if (!p.appliesTo(kind)) continue;
-            if (p.type != ParameterType::Fractions) {
-                r.read(p, values);
-                continue;
+    // Computed defaults last, so that they may depend on any module's keys.
+    for (bool computed : {false, true})
+        for (const ModuleSpec* m : modules)
+            for (const ParameterSpec& p : m->*keys) {
+                if (!p.appliesTo(kind) || p.hasComputedDefault() != computed) continue;
+                if (p.type != ParameterType::Fractions) {
+                    r.read(p, values);
+                    continue;
+                }
+                ParameterSpec named = p;
+                for (const MaterialConfig& material : materials) named.choices.push_back(material.name);
+                r.read(named, values);
             }
-            ParameterSpec named = p;
-            for (const MaterialConfig& material : materials) named.choices.push_back(material.name);
-            r.read(named, values);
-        }
 }
 
 MaterialConfig readMaterial(const std::string& name, const json& j, const std::string& path, json& out,

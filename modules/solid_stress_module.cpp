@@ -118,6 +118,20 @@ ModuleSpec solidStressModuleSpec() {
         booleanKey("return_mapping", true, "scale the stress back onto the yield cone after each update (Bui et al. 2008)");
     returnMapping.computedDefault = [](const ParameterValues& v) { return v.number("cohesion") == 0.0 ? 1.0 : 0.0; };
     returnMapping.computedDefaultText = "true when cohesion is 0 (the paper uses it for dry sand, not for wet)";
+    ParameterSpec operators = forKinds(
+        choiceKey("stress_operators", "quadratic_fit", {"sph", "quadratic_fit"},
+                  "`sph`: the paper's SPH sums, which read rigid spin as strain at edges and corners. "
+                  "`quadratic_fit`: quadratic moving-least-squares gradient and its adjoint force, exact for spin "
+                  "and bending at edges and corners (rotating cube, cantilever 3.9 %); walls take part in the fit "
+                  "as a free-slip mirror while in contact; its gain capped at corners, so that it takes at most "
+                  "1.5 times the steps of `sph` (README, Solids)"),
+        {"elastic", "plastic"});
+    // The fit carries the total stress in its pairs, which a melt must not (phase_change_module.cpp).
+    operators.computedChoice = [](const ParameterValues& v) {
+        return v.has("phase_mobility") && v.number("phase_mobility") > 0.0 ? std::string("sph")
+                                                                           : std::string("quadratic_fit");
+    };
+    operators.computedDefaultText = "`quadratic_fit`; `sph` where phase_mobility > 0 (the fit cannot change phase)";
     m.materialKeys = {
         numberKey("artificial_viscosity", "", 0.1, Range::closed(0.0, 10.0), "Monaghan's alpha"),
         requiredNumberKey("youngs_modulus", "Pa", Range::positive(),
@@ -125,13 +139,7 @@ ModuleSpec solidStressModuleSpec() {
         requiredNumberKey("poisson_ratio", "", Range::open(-1.0, 0.5), "nu"),
         numberKey("artificial_stress", "", 0.3, Range::closed(0.0, 1.0),
                   "epsilon of Monaghan's artificial stress against the tensile instability (Gray et al. 2001)"),
-        forKinds(choiceKey("stress_operators", "sph", {"sph", "quadratic_fit"},
-                           "`sph`: the paper's SPH sums. `quadratic_fit`: quadratic moving-least-squares gradient and "
-                           "its adjoint force, exact for spin and bending at edges and corners (rotating cube, "
-                           "cantilever 3.9 %); walls take part in the fit as a free-slip mirror while in contact; "
-                           "its gain capped at corners, so that it takes at most 1.5 times the steps of `sph` (README, "
-                           "Solids)"),
-                 {"elastic", "plastic"}),
+        operators,
         // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
         forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),
         forKinds(requiredNumberKey("cohesion", "Pa", Range::positive(),

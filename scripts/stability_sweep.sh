@@ -62,7 +62,8 @@ cat > "$work/liquids.json" <<'EOF'
  "boundaries": [{"shape": "box", "mode": "container", "min": [0, 0, 0], "max": [0.1, 0.15, 0.05]}]}
 EOF
 
-# name | scene | overrides (space-separated --set values)
+# name | scene | overrides (space-separated --set values). The cube takes its default operators
+# (the quadratic fit); the _sph cases repeat on `sph` those where the operators decide the outcome.
 cases=(
   "E_1e3|cube|materials.body.youngs_modulus=1e3"
   "E_1e5|cube|"
@@ -73,13 +74,13 @@ cases=(
   "nu_0.45|cube|materials.body.poisson_ratio=0.45"
   "nu_0.499|cube|materials.body.poisson_ratio=0.499"
   "impact_20mps|cube|sources.0.velocity=[0,-20,0]"
-  "E_1e9_fit|cube|materials.body.youngs_modulus=1e9 materials.body.stress_operators=quadratic_fit"
-  "E_2e11_steel_fit|cube|materials.body.youngs_modulus=2e11 materials.body.density=7850 materials.body.stress_operators=quadratic_fit"
-  "impact_5mps_fit|cube|sources.0.velocity=[0,-5,0] materials.body.stress_operators=quadratic_fit"
-  "impact_10mps_fit|cube|sources.0.velocity=[0,-10,0] materials.body.stress_operators=quadratic_fit"
-  "impact_20mps_fit|cube|sources.0.velocity=[0,-20,0] materials.body.stress_operators=quadratic_fit"
-  "spin_60radps_fit|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20] materials.body.stress_operators=quadratic_fit"
+  "impact_5mps|cube|sources.0.velocity=[0,-5,0]"
+  "impact_10mps|cube|sources.0.velocity=[0,-10,0]"
   "spin_60radps|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20]"
+  "E_1e9_sph|cube|materials.body.youngs_modulus=1e9 materials.body.stress_operators=sph"
+  "E_2e11_steel_sph|cube|materials.body.youngs_modulus=2e11 materials.body.density=7850 materials.body.stress_operators=sph"
+  "impact_20mps_sph|cube|sources.0.velocity=[0,-20,0] materials.body.stress_operators=sph"
+  "spin_60radps_sph|cube|sources.0.velocity=[0,0,0] sources.0.angular_velocity=[0,60,20] materials.body.stress_operators=sph"
   "spacing_2x|cube|simulation.particle_spacing=0.02"
   "spacing_half|cube|simulation.particle_spacing=0.005"
   "spacing_quarter|cube|simulation.particle_spacing=0.0025"

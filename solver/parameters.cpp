@@ -56,7 +56,7 @@ bool ParameterSpec::appliesTo(const std::string& kind) const {
 
 std::string ParameterSpec::describeDefault() const {
     if (required) return "required";
-    if (computedDefault) return computedDefaultText;
+    if (hasComputedDefault()) return computedDefaultText;
     switch (type) {
         case ParameterType::Boolean: return fallback != 0.0 ? "true" : "false";
         case ParameterType::Choice: return "`" + fallbackChoice + "`";

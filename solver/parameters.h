@@ -60,10 +60,12 @@ struct ParameterSpec {
     std::vector<std::string> choices;
     std::vector<std::string> kinds;   // material kinds it applies to; empty: every kind
     std::string meaning;              // one or two sentences, for configs/README.md
-    /// A default computed from the keys declared before it (return_mapping: cohesion == 0),
-    /// with its wording for the docs.
+    /// A default computed from the material's other keys (return_mapping: cohesion == 0), with
+    /// its wording for the docs; computedChoice is a choice's. Keys without one are read first.
     std::function<double(const ParameterValues&)> computedDefault;
+    std::function<std::string(const ParameterValues&)> computedChoice;
     std::string computedDefaultText;
+    bool hasComputedDefault() const { return bool(computedDefault) || bool(computedChoice); }
 
     bool appliesTo(const std::string& kind) const;
     /// "required", "0.05", "`sph`", or the computed default's wording.

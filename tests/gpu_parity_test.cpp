@@ -242,7 +242,10 @@ TEST_CASE("CPU and CUDA backends agree on mixtures (23) in motion", "[gpu]") {
     CHECK(concentrations < 1e-3);
 }
 
-TEST_CASE("CPU and CUDA backends agree on the jelly (stress module)", "[gpu]") { checkJellyParity({}); }
+TEST_CASE("CPU and CUDA backends agree on the jelly on the sph operators", "[gpu]") {
+    checkJellyParity({"materials.elastic_jelly.stress_operators=sph", "materials.plastic_jelly_soft.stress_operators=sph",
+                      "materials.plastic_jelly_firm.stress_operators=sph"});
+}
 
 TEST_CASE("CPU and CUDA backends agree on the jelly with the quadratic fit (walls in the fit)", "[gpu]") {
     checkJellyParity({"materials.elastic_jelly.stress_operators=quadratic_fit",

@@ -289,15 +289,16 @@ TEST_CASE("a solid ball of phase diffuses at the rate of its analytic solution, 
 }
 
 TEST_CASE("melted material carries no deviatoric stress, and solid material moves as before", "[validation][phase]") {
-    // A jelly block dropped on a floor: with the phase module on and the block below its
-    // melting point it must move bit for bit as without it (eta = 1 weighs nothing); above it,
-    // it melts at once, holds no deviatoric stress and spreads as a liquid.
+    // A jelly block dropped on a floor, on `sph` (what a material that changes phase takes):
+    // with the phase module on and the block below its melting point it must move bit for bit
+    // as without it (eta = 1 weighs nothing); above it, it melts at once, holds no deviatoric
+    // stress and spreads as a liquid.
     auto scene = [](bool phase, double temperature) {
         json d = json::parse(R"({
           "name": "drop",
           "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1},
           "materials": {"jelly": {"kind": "elastic", "density": 1000, "youngs_modulus": 20000,
-                                  "poisson_ratio": 0.3}},
+                                  "poisson_ratio": 0.3, "stress_operators": "sph"}},
           "sources": [{"shape": "box", "min": [-0.05, 0.0, -0.05], "max": [0.05, 0.1, 0.05],
                        "material": "jelly", "velocity": [0, -1, 0]}],
           "boundaries": [{"shape": "box", "min": [-0.3, -0.03, -0.3], "max": [0.3, 0, 0.3], "mode": "solid"}]

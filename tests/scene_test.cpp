@@ -157,6 +157,36 @@ TEST_CASE("the speed of sound of a solid is its bulk wave speed, or 10 x the exp
     CHECK(setup.materials[0].soundSpeed == Approx(50.0).epsilon(1e-5));
 }
 
+TEST_CASE("elastic and plastic bodies default to the quadratic fit, and to sph where they change phase", "[unit][scene]") {
+    json j = json::parse(R"({
+      "name": "operators",
+      "simulation": {"particle_spacing": 0.01, "fps": 50, "frames": 1},
+      "materials": {
+        "jelly": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3},
+        "clay": {"kind": "plastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3, "cohesion": 600},
+        "sand": {"kind": "granular", "density": 1600, "youngs_modulus": 5e5, "poisson_ratio": 0.3, "friction_angle": 30}
+      },
+      "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.02, 0.02, 0.02], "material": "jelly"}]
+    })");
+    auto operatorsOf = [](const json& scene) {
+        std::map<std::string, std::string> operators;
+        for (const MaterialConfig& m : parseScene(scene).materials) operators[m.name] = m.values.choice("stress_operators");
+        return operators;
+    };
+    auto operators = operatorsOf(j);
+    CHECK(operators["jelly"] == "quadratic_fit");
+    CHECK(operators["clay"] == "quadratic_fit");
+    CHECK(operators["sand"] == "sph");
+    // A body that melts takes `sph`; set by hand, the fit on it is refused, naming the key.
+    j["materials"] = json::parse(R"({"butter": {"kind": "plastic", "density": 911, "youngs_modulus": 2e5,
+        "poisson_ratio": 0.3, "cohesion": 600, "heat_capacity": 2500, "conductivity": 0.2, "phase_mobility": 1e-4,
+        "transition_temperature": 305, "latent_heat": 66000}})");
+    j["sources"][0]["material"] = "butter";
+    CHECK(operatorsOf(j)["butter"] == "sph");
+    j["materials"]["butter"]["stress_operators"] = "quadratic_fit";
+    CHECK(errorOf(j).find("materials.butter.stress_operators") != std::string::npos);
+}
+
 TEST_CASE("a container boundary must be a box", "[unit][scene]") {
     json j = minimalScene();
     j["boundaries"][0] = json::parse(R"({"shape": "sphere", "center": [0, 0, 0], "radius": 0.1})");
@@ -210,11 +240,16 @@ TEST_CASE("each shipped scene runs only the modules it uses", "[unit][scene]") {
         }
         INFO(config);
         CHECK(names == modules);
-        // wcsph 4 B, solid_stress 84 B and 4 B more where a solid has artificial stress (its
-        // time step's rate), heat and phase_change 8 B each.
+        // wcsph 4 B, solid_stress 84 B, 4 B more where a solid has artificial stress (its time
+        // step's rate) and 116 B where one is on the quadratic fit (its rows and wave rate), heat
+        // and phase_change 8 B each.
         const bool artificial = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
             return m.model != SolidModel::None && m.artificialStress > 0.0f;
         });
-        CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 104u) + (artificial ? 4u : 0u));
+        const bool fit = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
+            return m.model != SolidModel::None && m.quadraticFit;
+        });
+        CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 104u) + (artificial ? 4u : 0u) +
+                           (fit ? 116u : 0u));
     }
 }

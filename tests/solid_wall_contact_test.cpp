@@ -184,15 +184,15 @@ TEST_CASE("an elastic cube thrown onto the floor at 20 m/s keeps every centre ou
 }
 
 TEST_CASE("the elastic jelly at 4 mm survives its corner impact with artificial stress", "[.slow][solid][wall]") {
-    // configs/jelly.json's elastic jelly alone, with the artificial stress its comment leaves
-    // off. At the impact, pairs in tension close in and the f^4 weighing stiffens the body by
+    // configs/jelly.json's elastic jelly alone on the `sph` operators, with the artificial
+    // stress its comment leaves off. At the impact, pairs in tension close in and the f^4 weighing stiffens the body by
     // 1 + eps f^4: on the sound speed's step alone it stopped at t = 0.249 s (density
     // exploded); the time step now follows that stiffness (README, Solids). 10 min on 2 threads:
     // hidden from the default suite, run it with `mmsim_tests "[.slow]"`.
     const Scene scene = test::loadConfig(
         "jelly.json", {R"(sources=[{"shape": "box", "min": [0.05, 0.15, 0.05], "max": [0.15, 0.25, 0.15],
                                     "material": "elastic_jelly", "rotation": [0, 0, 20]}])",
-                       "materials.elastic_jelly.artificial_stress=0.3"});
+                       "materials.elastic_jelly.artificial_stress=0.3", "materials.elastic_jelly.stress_operators=sph"});
     Simulation sim(buildSetup(scene, test::backend()));
     sim.initialize();
     REQUIRE_NOTHROW(sim.advanceTo(0.3));
