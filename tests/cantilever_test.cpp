@@ -30,8 +30,7 @@ CantileverResult runCantilever(int across, double cfl = 0.4) {
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "cantilever",
       "simulation": {"fps": 100, "frames": 1, "gravity": [0, 0, 0]},
-      "materials": {"beam": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e6, "poisson_ratio": 0.3,
-                            "stress_operators": "quadratic_fit"}},
+      "materials": {"beam": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e6, "poisson_ratio": 0.3}},
       "sources": [
         {"shape": "box", "min": [-0.03, 0, 0], "max": [0, 0.02, 0.02], "material": "beam", "fixed": true},
         {"shape": "box", "min": [0, 0, 0], "max": [0.2, 0.02, 0.02], "material": "beam"}

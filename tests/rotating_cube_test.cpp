@@ -7,8 +7,8 @@
 // rotation term is dropped or has the wrong sign.
 //
 // This test and the cantilever (cantilever_test.cpp) chose the solids' operators
-// (kernels/solid_operators.h); the variants measured against both are in the README's
-// validation section.
+// (kernels/solid_operators.h); both run on the default ones (the quadratic fit), and the
+// variants measured against both are in the README's validation section.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <chrono>
@@ -45,8 +45,7 @@ SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, dou
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "rotating_cube",
       "simulation": {"fps": 100, "frames": 1, "gravity": [0, 0, 0]},
-      "materials": {"cube": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3,
-                            "stress_operators": "quadratic_fit"}},
+      "materials": {"cube": {"kind": "elastic", "density": 1000, "youngs_modulus": 1e4, "poisson_ratio": 0.3}},
       "sources": [{"shape": "box", "min": [-0.05, -0.05, -0.05], "max": [0.05, 0.05, 0.05], "material": "cube"}]
     })");
     j["sources"][0]["angular_velocity"] = {0.0, 0.0, omega};
