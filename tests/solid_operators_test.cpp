@@ -89,6 +89,24 @@ Operators operatorsOf(const std::vector<Vec3>& points, Field velocityAt) {
 
 Operators operatorsOf(const std::vector<Vec3>& points) { return operatorsOf(points, fieldAt); }
 
+/// 7 x 7 x 7 particles centred on the origin: a full neighbourhood at its centre, for reference.
+std::vector<Vec3> referenceBlock() {
+    std::vector<Vec3> points;
+    for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 7; ++j)
+            for (int k = 0; k < 7; ++k) points.push_back(kSpacing * Vec3{float(i - 3), float(j - 3), float(k - 3)});
+    return points;
+}
+
+/// The index of the particle nearest to x (the grid sorts the store, so indices move).
+std::size_t nearest(const Operators& ops, Vec3 x) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < ops.position.size(); ++i)
+        if (dot(ops.position[i] - x, ops.position[i] - x) < dot(ops.position[best] - x, ops.position[best] - x))
+            best = i;
+    return best;
+}
+
 float largestDifference(const Mat3& a, const Mat3& b) {
     float d = 0.0f;
     for (int r = 0; r < 3; ++r)
@@ -148,26 +166,15 @@ TEST_CASE("a particle torn off a body gets weights no larger than a full neighbo
     // nine-term fit with its ridge took them, with weights nine times a full neighbourhood's
     // (sum 2011 / m against 220 / m); spray particles torn from the elastic jelly at its impact
     // (configs/jelly.json at 4 mm) went into a step-to-step oscillation with such weights.
-    std::vector<Vec3> points;
-    for (int i = 0; i < 7; ++i)
-        for (int j = 0; j < 7; ++j)
-            for (int k = 0; k < 7; ++k) points.push_back(kSpacing * Vec3{float(i - 3), float(j - 3), float(k - 3)});
+    std::vector<Vec3> points = referenceBlock();
     const Vec3 torn{0.2f, 0.0f, 0.0f};
     const Vec3 offsets[] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0.15f}, {-1, 0.2f, -0.1f}};  // in spacings
     points.push_back(torn);
     for (Vec3 d : offsets) points.push_back(torn + kSpacing * d);
     const Operators ops = operatorsOf(points);
-    float full = 0.0f, sparse = 0.0f;
-    Mat3 sparseGradient = zeroMat3();
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        const Vec3 x = ops.position[i];
-        if (dot(x, x) == 0.0f) full = ops.waveRate[i];
-        const Vec3 d = x - torn;
-        if (dot(d, d) == 0.0f) {
-            sparse = ops.waveRate[i];
-            sparseGradient = ops.gradient[i];
-        }
-    }
+    const float full = ops.waveRate[nearest(ops, Vec3{0.0f, 0.0f, 0.0f})];
+    const float sparse = ops.waveRate[nearest(ops, torn)];
+    const Mat3 sparseGradient = ops.gradient[nearest(ops, torn)];
     INFO("sum_j |w_ij|: full neighbourhood " << full << " 1/m, torn-off particle " << sparse << " 1/m");
     REQUIRE(full > 0.0f);
     CHECK(sparse > 0.0f);
@@ -181,22 +188,14 @@ TEST_CASE("a sheet too flat for the linear fit gets weights no larger than a ful
     // checkerboard. Each has 12 or more neighbours, enough for nine terms, and the ridge keeps
     // the quadratic pivots up, but the normal's linear moment is (0.05 / 1.3)^2 of a full one's:
     // the fit took it with weights 6.5 times a full neighbourhood's (sum 1430 / m against 220 / m).
-    std::vector<Vec3> points;
-    for (int i = 0; i < 7; ++i)
-        for (int j = 0; j < 7; ++j)
-            for (int k = 0; k < 7; ++k) points.push_back(kSpacing * Vec3{float(i - 3), float(j - 3), float(k - 3)});
+    std::vector<Vec3> points = referenceBlock();
     const Vec3 sheet{0.2f, 0.0f, 0.0f};
     for (int i = -3; i <= 3; ++i)
         for (int j = -3; j <= 3; ++j)
             points.push_back(sheet + kSpacing * Vec3{float(i), float(j), ((i + j) % 2 ? 0.05f : -0.05f)});
     const Operators ops = operatorsOf(points);
-    float full = 0.0f, centre = 0.0f;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-        const Vec3 x = ops.position[i];
-        if (dot(x, x) == 0.0f) full = ops.waveRate[i];
-        const Vec3 d = x - sheet;
-        if (std::fabs(d.x) < 0.1f * kSpacing && std::fabs(d.y) < 0.1f * kSpacing) centre = ops.waveRate[i];
-    }
+    const float full = ops.waveRate[nearest(ops, Vec3{0.0f, 0.0f, 0.0f})];
+    const float centre = ops.waveRate[nearest(ops, sheet)];
     INFO("sum_j |w_ij|: full neighbourhood " << full << " 1/m, sheet's centre " << centre << " 1/m");
     REQUIRE(full > 0.0f);
     CHECK(centre > 0.0f);
