@@ -34,6 +34,8 @@ CASES = {
                    "two semi-infinite media (Carslaw & Jaeger 1959, 2.15) at 0.1 s, a bar 0.14 m across"),
     "stefan": ("Stefan front of a melting slab",
                "one-phase Stefan problem, St = 0.5 (Alexiades & Solomon 1993), a bar 0.14 m across"),
+    "cahn_hilliard": ("Cahn-Hilliard decay of a mode",
+                      "the linearised rate L k^2 (chi / 2 - 1 - xi^2 k^2 / 2) of one mode, its box's core, 0.1 s"),
 }
 
 

@@ -5,7 +5,7 @@
 # case's earlier lines there are replaced); then scripts/accuracy_report.py rewrites ACCURACY.md
 # and docs/images/accuracy_<case>.png from every series kept.
 #   scripts/accuracy_study.sh [cpu|cuda] [TESTS_BINARY]     (default: cpu, build/tests/mmsim_tests)
-# Environment: STUDY_CASES (default: all seven below), LEVELS (the ladder's length for every
+# Environment: STUDY_CASES (default: all eight below), LEVELS (the ladder's length for every
 # case; by default 4 on a GPU, 3 for the columns, and on the CPU what this 2-core class of
 # machine runs in a few minutes a case), COMMIT (recorded with each run; default: git's HEAD), REPORT=0 (no report).
 set -euo pipefail
@@ -19,11 +19,11 @@ mkdir -p docs/accuracy
 touch "$out"
 declare -A name=([conduction]="study: conduction*" [stefan]="study: Stefan*" [hydrostatic]="study: hydrostatic*"
                  [dam_break]="study: dam break*" [cantilever]="study: cantilever*" [column]="study: granular column*"
-                 [rotating_cube]="study: rotating cube*")
+                 [rotating_cube]="study: rotating cube*" [cahn_hilliard]="study: Cahn-Hilliard*")
 declare -A cpu_levels=([conduction]=4 [stefan]=4 [hydrostatic]=2 [dam_break]=2 [cantilever]=2 [column]=1
-                       [rotating_cube]=2)
+                       [rotating_cube]=2 [cahn_hilliard]=3)
 declare -A gpu_levels=([column]=3)
-for case in ${STUDY_CASES:-conduction stefan hydrostatic dam_break cantilever rotating_cube column}; do
+for case in ${STUDY_CASES:-conduction stefan cahn_hilliard hydrostatic dam_break cantilever rotating_cube column}; do
   [ -n "${name[$case]:-}" ] || { echo "accuracy_study: no case '$case' (${!name[*]})" >&2; exit 64; }
   levels=${LEVELS:-$([ "$backend" = cuda ] && echo "${gpu_levels[$case]:-4}" || echo "${cpu_levels[$case]}")}
   echo "== $case: $levels spacings on $backend"

@@ -4,16 +4,19 @@
 // f = c_a ln c_a + c_b ln c_b + chi c_a c_b is concave at c = 1/2 for chi > 2: the mixture then
 // separates (spinodal decomposition, Cahn & Hilliard 1958), and for chi < 2 it stays mixed.
 // Linearised about c = 1/2 with the degenerate mobility L c (1 - c), a mode of wavenumber k
-// grows at sigma = L k^2 (chi / 2 - 1 - xi^2 k^2 / 4): at chi = 3 and xi^2 = 0.5 h^2 the fastest
-// has a wavelength of about 6 spacings and grows e-fold in 0.08 s at L = 1e-3.
+// grows at sigma = L k^2 (chi / 2 - 1 - xi^2 k^2 / 2) (the pair sums of kernels/cahn_hilliard.h
+// with Lambda = 1/2: D lap c + L / 4 lap (mu'_a - mu'_b)): at chi = 3 and xi^2 = 0.5 h^2 the
+// fastest has a wavelength of about 8 spacings and grows e-fold in 0.08 s at L = 1e-3. A single
+// mode at chi = 1 decays at that rate, which the last two cases measure.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <random>
 
 #include "kernels/cahn_hilliard.h"
 #include "modules/concentration_module.h"
-#include "tests/validation_support.h"
+#include "tests/study_support.h"
 
 using namespace mmsim;
 using nlohmann::json;
@@ -118,7 +121,88 @@ History run(double chi) {
     return h;
 }
 
+/// A single mode c_a = 1/2 + A cos(k x) in a box one wavelength long (the mode's slope is zero
+/// at both ends, where nothing flows), 0.024 m wide and deep, chi = 1 and xi = 0.1 wavelengths
+/// (its term is 0.2 of the 0.7 in sigma's bracket): its measured decay rate against the
+/// linearised one.
+struct ModeDecay {
+    double rate = 0.0, exact = 0.0;  // 1/s
+    test::StudyRun run;
+};
+
+ModeDecay decayOfMode(double dx, Backend backend) {
+    constexpr double length = 0.048, width = 0.024, xi = 0.0048, chi = 1.0, mobility = 1e-4, amplitude = 0.01;
+    const auto start = std::chrono::steady_clock::now();
+    json material{{"kind", "fluid"},
+                  {"density", 1000},
+                  {"speed_of_sound", 1},
+                  {"concentration_mobility", mobility},
+                  {"molar_volume", kGasConstant * 293.15},  // R T / V_M = 1 J/m^3
+                  {"mixing_energy", chi},
+                  {"concentration_interface_energy", xi}};
+    json d = json::parse(R"({"name": "mode", "simulation": {"fps": 10, "frames": 1, "gravity": [0, 0, 0]}})");
+    d["simulation"]["particle_spacing"] = dx;
+    d["sources"] = {{{"shape", "box"}, {"min", {0, 0, 0}}, {"max", {length, width, width}}, {"material", "a"}}};
+    d["materials"] = {{"a", material}, {"b", material}};
+    Simulation sim(buildSetup(parseScene(d), backend));
+    const double k = 2.0 * M_PI / length;
+    std::vector<Vec3> x = test::positionsOf(sim);
+    std::vector<float> c = sim.particles().downloadFloats(field::concentration);
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        c[2 * i] = float(0.5 + amplitude * std::cos(k * x[i].x));
+        c[2 * i + 1] = 1.0f - c[2 * i];
+    }
+    sim.particles().uploadFloats(field::concentration, c);
+    sim.initialize();
+    // ln A(t) of the box's core (the middle half of its width and depth, whose Laplacians have
+    // all their neighbours: the outer layers' lack some, and decay the mode 20 % slower at 4 mm)
+    // at five times, after the first 0.02 s, fitted by a line.
+    double st = 0, sa = 0, stt = 0, sta = 0;
+    for (int s = 1; s <= 5; ++s) {
+        const double t = 0.02 * s;
+        sim.advanceTo(t);
+        x = test::positionsOf(sim);
+        c = sim.particles().downloadFloats(field::concentration);
+        double mean = 0.0, along = 0.0, norm = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i) mean += c[2 * i];
+        mean /= double(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            if (std::fabs(x[i].y - 0.5 * width) > 0.26 * width || std::fabs(x[i].z - 0.5 * width) > 0.26 * width) continue;
+            const double mode = std::cos(k * x[i].x);
+            along += (c[2 * i] - mean) * mode;
+            norm += mode * mode;
+        }
+        const double a = std::log(along / norm);
+        st += t, sa += a, stt += t * t, sta += t * a;
+    }
+    ModeDecay r;
+    r.rate = (5.0 * sta - st * sa) / (5.0 * stt - st * st);
+    r.exact = mobility * k * k * (0.5 * chi - 1.0 - 0.5 * xi * xi * k * k);
+    r.run = {long(x.size()), long(sim.stats().steps), test::secondsSince(start), std::fabs(r.rate / r.exact - 1.0)};
+    return r;
+}
+
 }  // namespace
+
+TEST_CASE("a single mode decays at the rate of the linearised Cahn-Hilliard equation", "[validation][concentration]") {
+    // 12 spacings across the box's width. Within 3 % (measured 0.8 %; 8.0 % at 4 mm, where the
+    // core is 2.5 spacings from the surface): the gradient term taken half as large (xi^2 k^2 / 4)
+    // is 15 % off, and the whole box's mean 13 % (its outer layers decay slower).
+    const ModeDecay m = decayOfMode(0.002, Backend::Cpu);
+    MMSIM_MEASURED("mode at dx = 2 mm: decays at " << m.rate << " 1/s against " << m.exact << " (" << m.run.error * 100
+                                                   << " %), " << m.run.particles << " particles, " << m.run.steps
+                                                   << " steps");
+    CHECK(m.run.error < 0.03);
+}
+
+TEST_CASE("study: Cahn-Hilliard decay of a mode", "[.study]") {
+    // The mode of the case above at 4 mm to 1 mm (0.5 mm on a GPU): 12 to 96 spacings a
+    // wavelength. One CFL factor: the diffusion substeps set the concentrations' step.
+    for (const double dx : test::studyLadder(0.004)) {
+        const ModeDecay m = decayOfMode(dx, test::backend());
+        test::reportStudy("cahn_hilliard", "relative error of the decay rate of a mode", "1", dx, 0.4, m.run);
+    }
+}
 
 TEST_CASE("a mixture whose free energy is concave separates, conserving each material's mass",
           "[validation][concentration]") {
