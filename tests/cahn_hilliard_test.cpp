@@ -123,7 +123,7 @@ History run(double chi) {
 
 /// A single mode c_a = 1/2 + A cos(k x) in a box one wavelength long (the mode's slope is zero
 /// at both ends, where nothing flows), 0.024 m wide and deep, chi = 1 and xi = 0.1 wavelengths
-/// (its term is 0.2 of the 0.7 in sigma's bracket): its measured decay rate against the
+/// (its term is 0.2 of the 0.7 in the bracket of sigma): its measured decay rate against the
 /// linearised one.
 struct ModeDecay {
     double rate = 0.0, exact = 0.0;  // 1/s
@@ -131,7 +131,7 @@ struct ModeDecay {
 };
 
 ModeDecay decayOfMode(double dx, Backend backend) {
-    constexpr double length = 0.048, width = 0.024, xi = 0.0048, chi = 1.0, mobility = 1e-4, amplitude = 0.01;
+    constexpr double length = 0.048, width = 0.024, xi = 0.0048, chi = 1.0, mobility = 1e-4, amplitude = 0.05;
     const auto start = std::chrono::steady_clock::now();
     json material{{"kind", "fluid"},
                   {"density", 1000},
@@ -154,9 +154,10 @@ ModeDecay decayOfMode(double dx, Backend backend) {
     }
     sim.particles().uploadFloats(field::concentration, c);
     sim.initialize();
-    // ln A(t) of the box's core (the middle half of its width and depth, whose Laplacians have
-    // all their neighbours: the outer layers' lack some, and decay the mode 20 % slower at 4 mm)
-    // at five times, after the first 0.02 s, fitted by a line.
+    // ln A(t) of the box's core (the middle half of its width and depth: the outer layers'
+    // Laplacians lack the neighbours beyond the surface and decay the mode slower) at five
+    // times, after the first 0.02 s, fitted by a line. The amplitude of 0.05 keeps a substep's
+    // change of c at 1 mm a dozen float steps of 0.5 (at 0.01: two, and the rate 3 % off).
     double st = 0, sa = 0, stt = 0, sta = 0;
     for (int s = 1; s <= 5; ++s) {
         const double t = 0.02 * s;
@@ -185,9 +186,12 @@ ModeDecay decayOfMode(double dx, Backend backend) {
 }  // namespace
 
 TEST_CASE("a single mode decays at the rate of the linearised Cahn-Hilliard equation", "[validation][concentration]") {
-    // 12 spacings across the box's width. Within 3 % (measured 0.8 %; 8.0 % at 4 mm, where the
-    // core is 2.5 spacings from the surface): the gradient term taken half as large (xi^2 k^2 / 4)
-    // is 15 % off, and the whole box's mean 13 % (its outer layers decay slower).
+    // 12 spacings across the box's width, 24 a wavelength. Within 3 %, the lattice's own error:
+    // Brookshaw's Laplacian on a lattice at H = 2.6 spacings is 2.4 % low at 24 spacings a
+    // wavelength (1.6 % in the limit), and the gradient term takes it twice. Measured 0.5 %
+    // (7.9 % at 4 mm, where the core is 1.5 spacings from the surface; 1.2 % at 1 mm). The
+    // gradient term taken half as large (xi^2 k^2 / 4) is 15 % off; the whole box's mean, its
+    // outer layers included, 13 %.
     const ModeDecay m = decayOfMode(0.002, Backend::Cpu);
     MMSIM_MEASURED("mode at dx = 2 mm: decays at " << m.rate << " 1/s against " << m.exact << " (" << m.run.error * 100
                                                    << " %), " << m.run.particles << " particles, " << m.run.steps
