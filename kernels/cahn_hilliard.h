@@ -61,6 +61,7 @@ struct ConcentrationArgs {
     int count;                   // M
     GridView grid;
     KernelParams kernel;
+    float* scale;                // s_i of computeConcentrationScale
     float* potential;            // pass 1 out: mu'_m, M per particle, J/m^3
     float* rate;                 // pass 2 out: dc_m/dt, M per particle, 1/s
 };
@@ -77,6 +78,16 @@ MM_INLINE ConcentrationMaterial mixtureOf(const float* c, const ConcentrationMat
     return mix;
 }
 
+/// s_i of brookshawScale (kernels/sph_kernel.h) over the particles (walls carry no
+/// concentrations); both passes scale each pair by (s_i + s_j) / 2.
+MM_INLINE void computeConcentrationScale(int i, const ConcentrationArgs& a) {
+    float moment = 0.0f;
+    forEachNeighbour(a.grid, a.position, a.position[i], a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 > 0.0f) moment += a.mass[j] / a.density[j] * brookshawMoment(a.kernel, xij, r2);
+    });
+    a.scale[i] = brookshawScale(moment);
+}
+
 /// Pass 1: mu'_m,i = sum_n chi_mn c_n,i + Z_m (T_i - T_m) / T_m (q(eta_i) - q(1 - eta_i)) - xi_i^2 lap c_m,i.
 MM_INLINE void computeChemicalPotential(int i, const ConcentrationArgs& a) {
     const int M = a.count;
@@ -84,7 +95,7 @@ MM_INLINE void computeChemicalPotential(int i, const ConcentrationArgs& a) {
     float lap[kMaxConcentrations] = {};
     forEachNeighbour(a.grid, a.position, a.position[i], a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;
-        const float Vw = a.mass[j] / a.density[j] * brookshawWeight(a.kernel, xij, r2);
+        const float Vw = 0.5f * (a.scale[i] + a.scale[j]) * a.mass[j] / a.density[j] * brookshawWeight(a.kernel, xij, r2);
         const float* cj = a.concentration + j * M;
         for (int m = 0; m < M; ++m) lap[m] -= Vw * (ci[m] - cj[m]);
     });
@@ -146,7 +157,8 @@ MM_INLINE void computeConcentrationRate(int i, const ConcentrationArgs& a) {
         coefficients(cj, a.temperature ? a.temperature[j] : a.ambientTemperature, Lj, Dj);
         const float L = harmonicMean(Li, Lj), D = harmonicMean(Di, Dj);
         if (L == 0.0f) return;
-        const float weight = restVolume(cj, a.mass[j], a.restDensity, M) * brookshawWeight(a.kernel, xij, r2);
+        const float weight = 0.5f * (a.scale[i] + a.scale[j]) * restVolume(cj, a.mass[j], a.restDensity, M) *
+                             brookshawWeight(a.kernel, xij, r2);
         float lambda[kMaxConcentrations];
         float total = 0.0f, mean = 0.0f;  // sum_n Lambda_n, then sum_n Lambda_n dmu'_n / total
         for (int n = 0; n < M; ++n) {

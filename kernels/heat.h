@@ -5,6 +5,8 @@
 //   rho_i c_i dT_i/dt = sum_j V_j k_ij (T_i - T_j) x_ij . grad W_ij / (r_ij^2 + 0.01 h^2),
 //   k_ij = 4 k_i k_j / (k_i + k_j),  V_j = m_j / rho_j.
 // Each pair's exchange m_i c_i dT_i = -m_j c_j dT_j is antisymmetric, so heat is conserved.
+// Each pair's term is scaled by (s_i + s_j) / 2 so that the sum stays the Laplacian at free
+// surfaces and insulated walls (brookshawScale, kernels/sph_kernel.h).
 // Walls take part as neighbours at their held temperature with their own conductivity; a wall
 // of conductivity 0 is insulated. With concentrations, k and c are each particle's mixtures (23).
 #include "kernels/mixture.h"
@@ -37,6 +39,7 @@ struct HeatRateArgs {
     const float* wallTemperature;   // held temperature of each boundary particle, K
     const float* wallConductivity;  // W/(m K); 0: insulated
     KernelParams kernel;
+    const float* laplacianScale;    // s_i of computeLaplacianScale
     float* temperatureRate;         // out: dT/dt, K/s
 };
 
@@ -52,6 +55,22 @@ MM_INLINE float specificHeatAt(uint32_t i, const HeatRateArgs& a) {
     return capacity / mixedProperty(a.mixture, a.material, a.materials, i, [](const HeatMaterial& m) { return m.restDensity; });
 }
 
+/// s_i of brookshawScale (kernels/sph_kernel.h) over the neighbours heat flows to: the
+/// particles and the conducting walls.
+MM_INLINE void computeLaplacianScale(int i, const HeatRateArgs& a, float* scale) {
+    const Vec3 xi = a.position[i];
+    const float H2 = a.kernel.H * a.kernel.H;
+    float moment = 0.0f;
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 > 0.0f) moment += a.mass[j] / a.density[j] * brookshawMoment(a.kernel, xij, r2);
+    });
+    if (a.boundary.count > 0)
+        forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
+            if (r2 > 0.0f && a.wallConductivity[b] > 0.0f) moment += a.boundary.volume[b] * brookshawMoment(a.kernel, xib, r2);
+        });
+    scale[i] = brookshawScale(moment);
+}
+
 MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
     const Vec3 xi = a.position[i];
     const float Ti = a.temperature[i];
@@ -63,13 +82,14 @@ MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
         if (r2 == 0.0f) return;
         const float kij = pairConductance(ki, conductivityAt(j, a));
         const float Vj = a.mass[j] / a.density[j];
-        flux += Vj * kij * (Ti - a.temperature[j]) * dot(xij, kernelGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
+        const float sij = 0.5f * (a.laplacianScale[i] + a.laplacianScale[j]);
+        flux += sij * Vj * kij * (Ti - a.temperature[j]) * dot(xij, kernelGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
     });
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float kib = pairConductance(ki, a.wallConductivity[b]);
-            flux += a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
+            flux += a.laplacianScale[i] * a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
                     dot(xib, kernelGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
         });
     a.temperatureRate[i] = flux / (a.density[i] * specificHeatAt(uint32_t(i), a));

@@ -65,12 +65,25 @@ struct PhaseRateArgs {
     const PhaseMaterial* materials;
     GridView grid;
     KernelParams kernel;
+    float* scale;      // s_i of computePhaseScale
     float* laplacian;  // out: lap eta, 1/m^2
 };
 
+/// s_i of brookshawScale (kernels/sph_kernel.h) over the neighbours the phase diffuses to:
+/// those of the same material.
+MM_INLINE void computePhaseScale(int i, const PhaseRateArgs& a) {
+    const uint32_t mi = a.material[i];
+    float moment = 0.0f;
+    forEachNeighbour(a.grid, a.position, a.position[i], a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 > 0.0f && a.material[j] == mi) moment += a.mass[j] / a.density[j] * brookshawMoment(a.kernel, xij, r2);
+    });
+    a.scale[i] = brookshawScale(moment);
+}
+
 /// lap eta_i = 2 sum_j V_j (eta_i - eta_j) x_ij . grad W_ij / (r_ij^2 + 0.01 h^2) over neighbours
 /// of the same material (Brookshaw 1985): the form of kernels/heat.h, whose pair terms are
-/// antisymmetric. Phases do not diffuse into another material or into walls (zero flux).
+/// antisymmetric, each scaled by (s_i + s_j) / 2. Phases do not diffuse into another material or
+/// into walls (zero flux).
 MM_INLINE void computePhaseLaplacian(int i, const PhaseRateArgs& a) {
     const uint32_t mi = a.material[i];
     if (!a.materials[mi].evolves) {
@@ -81,7 +94,8 @@ MM_INLINE void computePhaseLaplacian(int i, const PhaseRateArgs& a) {
     float lap = 0.0f;
     forEachNeighbour(a.grid, a.position, a.position[i], a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
-        lap -= a.mass[j] / a.density[j] * (ei - a.solidFraction[j]) * brookshawWeight(a.kernel, xij, r2);
+        lap -= 0.5f * (a.scale[i] + a.scale[j]) * a.mass[j] / a.density[j] * (ei - a.solidFraction[j]) *
+               brookshawWeight(a.kernel, xij, r2);
     });
     a.laplacian[i] = lap;
 }

@@ -93,4 +93,14 @@ MM_INLINE float brookshawWeight(const KernelParams& k, Vec3 xij, float r2) {
     return -2.0f * dot(xij, kernelGradW(k, xij, sqrtf(r2))) / (r2 + 0.01f * h * h);
 }
 
+/// Brookshaw's sum is the Laplacian where the neighbourhood is full: there its moment
+/// sum_j V_j w_ij r_ij^2 is 2 d = 6 (the Laplacian of r^2 / 2). Where neighbours are missing (a
+/// free surface, or whatever a diffusing quantity does not flow into) it falls short, and the
+/// outer layer diffuses along the surface at 77 % of the bulk; on a lattice at H = 2.6 spacings
+/// the bulk itself is 1.6 % short. The scale s_i = 6 / moment restores it; pairs take
+/// (s_i + s_j) / 2, which keeps each exchange antisymmetric. Capped at 2, so that a particle
+/// with few neighbours (spray) is not made to diffuse through them alone.
+MM_INLINE float brookshawMoment(const KernelParams& k, Vec3 xij, float r2) { return brookshawWeight(k, xij, r2) * r2; }
+MM_INLINE float brookshawScale(float moment) { return moment > 3.0f ? 6.0f / moment : 2.0f; }
+
 }  // namespace mmsim

@@ -20,7 +20,7 @@ constexpr float kAmbientTemperature = 293.15f;
 
 ConcentrationModule::ConcentrationModule(Backend backend, const std::vector<ConcentrationMaterial>& materials,
                                          const std::vector<float>& restDensity, float hottest, float coldest)
-    : materials_(backend, 0), restDensity_(backend, 0), potential_(backend, 0), rate_(backend, 0),
+    : materials_(backend, 0), restDensity_(backend, 0), potential_(backend, 0), rate_(backend, 0), scale_(backend, 0),
       count_(int(materials.size())) {
     materials_.upload(materials);
     restDensity_.upload(restDensity);
@@ -45,6 +45,7 @@ void ConcentrationModule::diffuse(StepContext& ctx, float dt) {
     if (rate_.size() < std::size_t(n) * std::size_t(count_)) {
         potential_.resize(words);
         rate_.resize(words);
+        scale_.resize(std::size_t(p.capacity()));
     }
     ConcentrationArgs a{p.get<Vec3>(field::position),
                         p.get<float>(field::mass),
@@ -58,8 +59,13 @@ void ConcentrationModule::diffuse(StepContext& ctx, float dt) {
                         count_,
                         ctx.grid,
                         ctx.kernel,
+                        scale_.data(),
                         potential_.data(),
                         rate_.data()};
+    if (ctx.time != scaledAt_) {  // the positions hold through a step's substeps
+        parallelFor(ctx.backend, "concentration_scale", n, MM_DEVICE_LAMBDA(int i) { computeConcentrationScale(i, a); });
+        scaledAt_ = ctx.time;
+    }
     parallelFor(ctx.backend, "concentration_potential", n, MM_DEVICE_LAMBDA(int i) { computeChemicalPotential(i, a); });
     parallelFor(ctx.backend, "concentration_rate", n, MM_DEVICE_LAMBDA(int i) { computeConcentrationRate(i, a); });
     float* concentration = p.getFloats(field::concentration);

@@ -25,12 +25,14 @@ public:
     /// second- and fourth-order parts (L c (1 - c) <= L / 4 for the mobility matrix); chi
     /// stands for the largest of the mixing energies and the phase part's contrast.
     float maxDiffusionStep(const StepContext& ctx) const override;
-    std::size_t scratchBytesPerParticle() const override { return 2 * sizeof(float) * std::size_t(count_); }
+    std::size_t scratchBytesPerParticle() const override { return sizeof(float) * (2 * std::size_t(count_) + 1); }
 
 private:
     DeviceArray<ConcentrationMaterial> materials_;
     DeviceArray<float> restDensity_;  // rho0 of each material, for the mixtures' (23)
     DeviceArray<float> potential_, rate_;  // M per particle, rebuilt every substep
+    DeviceArray<float> scale_;             // s_i of computeConcentrationScale, once a step
+    double scaledAt_ = -1.0;               // the step (its end time) scale_ holds
     int count_;
     float maxMobility_, maxDiffusivity_, maxMixingEnergy_, maxGradientEnergy_;
 };

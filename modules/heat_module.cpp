@@ -10,14 +10,17 @@
 namespace mmsim {
 
 HeatModule::HeatModule(Backend backend, const std::vector<HeatMaterial>& materials, float maxDiffusivity)
-    : materials_(backend, 0), rate_(backend, 0), maxDiffusivity_(maxDiffusivity) {
+    : materials_(backend, 0), rate_(backend, 0), scale_(backend, 0), maxDiffusivity_(maxDiffusivity) {
     materials_.upload(materials);
 }
 
 void HeatModule::diffuse(StepContext& ctx, float dt) {
     ParticleStore& p = ctx.particles;
     const int n = p.size();
-    if (rate_.size() < std::size_t(n)) rate_.resize(std::size_t(p.capacity()));
+    if (rate_.size() < std::size_t(n)) {
+        rate_.resize(std::size_t(p.capacity()));
+        scale_.resize(std::size_t(p.capacity()));
+    }
     ParticleStore& walls = ctx.boundaryParticles;
     const bool anyWalls = walls.size() > 0;
     HeatRateArgs a{p.get<Vec3>(field::position),
@@ -32,7 +35,13 @@ void HeatModule::diffuse(StepContext& ctx, float dt) {
                    anyWalls ? walls.get<float>(boundary_field::temperature) : nullptr,
                    anyWalls ? walls.get<float>(boundary_field::conductivity) : nullptr,
                    ctx.kernel,
+                   scale_.data(),
                    rate_.data()};
+    if (ctx.time != scaledAt_) {  // the positions hold through a step's substeps
+        float* scale = scale_.data();
+        parallelFor(ctx.backend, "heat_scale", n, MM_DEVICE_LAMBDA(int i) { computeLaplacianScale(i, a, scale); });
+        scaledAt_ = ctx.time;
+    }
     parallelFor(ctx.backend, "heat_rate", n, MM_DEVICE_LAMBDA(int i) { computeTemperatureRate(i, a); });
     float* temperature = p.get<float>(field::temperature);
     const float* rate = rate_.data();

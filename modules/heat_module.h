@@ -26,11 +26,13 @@ public:
     /// Explicit diffusion: dt <= 0.1 h^2 / (k_pair / (rho c))_max, k_pair the largest harmonic mean
     /// of a material's conductivity with any it can touch.
     float maxDiffusionStep(const StepContext& ctx) const override;
-    std::size_t scratchBytesPerParticle() const override { return sizeof(float); }
+    std::size_t scratchBytesPerParticle() const override { return 2 * sizeof(float); }
 
 private:
     DeviceArray<HeatMaterial> materials_;
     DeviceArray<float> rate_;  // dT/dt, kept apart so that every particle reads the old temperatures
+    DeviceArray<float> scale_;  // s_i of computeLaplacianScale, once a step
+    double scaledAt_ = -1.0;    // the step (its end time) scale_ holds
     float maxDiffusivity_;     // m^2/s
 };
 

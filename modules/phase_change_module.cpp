@@ -11,7 +11,7 @@
 namespace mmsim {
 
 PhaseChangeModule::PhaseChangeModule(Backend backend, const std::vector<PhaseMaterial>& materials)
-    : materials_(backend, 0), laplacian_(backend, 0) {
+    : materials_(backend, 0), laplacian_(backend, 0), scale_(backend, 0) {
     materials_.upload(materials);
     // A mixture's L_AC and xi^2 (23) are at most the largest of each.
     float mobility = 0.0f, xi2 = 0.0f;
@@ -26,10 +26,17 @@ PhaseChangeModule::PhaseChangeModule(Backend backend, const std::vector<PhaseMat
 void PhaseChangeModule::diffuse(StepContext& ctx, float dt) {
     ParticleStore& p = ctx.particles;
     const int n = p.size();
-    if (laplacian_.size() < std::size_t(n)) laplacian_.resize(std::size_t(p.capacity()));
+    if (laplacian_.size() < std::size_t(n)) {
+        laplacian_.resize(std::size_t(p.capacity()));
+        scale_.resize(std::size_t(p.capacity()));
+    }
     PhaseRateArgs a{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
                     p.get<uint32_t>(field::material), p.get<float>(field::phase), materials_.data(), ctx.grid,
-                    ctx.kernel, laplacian_.data()};
+                    ctx.kernel, scale_.data(), laplacian_.data()};
+    if (ctx.time != scaledAt_) {  // the positions hold through a step's substeps
+        parallelFor(ctx.backend, "phase_scale", n, MM_DEVICE_LAMBDA(int i) { computePhaseScale(i, a); });
+        scaledAt_ = ctx.time;
+    }
     parallelFor(ctx.backend, "phase_laplacian", n, MM_DEVICE_LAMBDA(int i) { computePhaseLaplacian(i, a); });
     const uint32_t* material = a.material;
     const PhaseMaterial* materials = a.materials;

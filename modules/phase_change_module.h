@@ -18,11 +18,13 @@ public:
     void diffuse(StepContext& ctx, float dt) override;
     /// Explicit phase diffusion: dt <= 0.1 h^2 / (L_AC xi^2)_max.
     float maxDiffusionStep(const StepContext& ctx) const override;
-    std::size_t scratchBytesPerParticle() const override { return sizeof(float); }
+    std::size_t scratchBytesPerParticle() const override { return 2 * sizeof(float); }
 
 private:
     DeviceArray<PhaseMaterial> materials_;
     DeviceArray<float> laplacian_;  // lap eta at the step's start, so that every particle reads the old fractions
+    DeviceArray<float> scale_;      // s_i of computePhaseScale, once a step
+    double scaledAt_ = -1.0;        // the step (its end time) scale_ holds
     float maxDiffusivity_ = 0.0f;   // L_AC xi^2, m^2/s
 };
 
