@@ -53,6 +53,7 @@ nlohmann::json barScene(const Side& cold, const Side& hot, double dx = 0.01, int
 struct BarResult {
     double contactExact = 0.0;  // K
     double worstError = 0.0;    // K, over the bar's core
+    double worstAnywhere = 0.0; // K, over the whole bar, its surface layers included
     double rmsError = 0.0;      // K, over the bar's core
     double layerCold = 0.0, layerHot = 0.0;  // K, mean of the particle layers at x = -/+ dx / 2
     double energyChange = 0.0;  // relative change of sum m c T
@@ -89,11 +90,12 @@ BarResult runBar(const Side& cold, const Side& hot, double t, double dx = 0.01, 
         // The core: within 3 cm of the bar's axis (at 1 cm and 14 across, more than 4 spacings,
         // 1.5 H, from its sides, where every particle has its full neighbourhood).
         const double axis = 0.5 * across * dx;
-        if (std::fabs(x[i].y - axis) > 0.0301 || std::fabs(x[i].z - axis) > 0.0301) continue;
         const double xi = x[i].x;
         const Side& side = xi < 0 ? cold : hot;
         const double front = 2.0 * std::sqrt(side.diffusivity() * t);
         const double exact = Tc + (side.temperature - Tc) * std::erf(std::fabs(xi) / front);
+        r.worstAnywhere = std::max(r.worstAnywhere, std::fabs(T[i] - exact));
+        if (std::fabs(x[i].y - axis) > 0.0301 || std::fabs(x[i].z - axis) > 0.0301) continue;
         r.worstError = std::max(r.worstError, std::fabs(T[i] - exact));
         r.rmsError += (T[i] - exact) * (T[i] - exact);
         ++cores;
@@ -124,19 +126,20 @@ TEST_CASE("conduction across a jump in conductivity follows the erf solution and
     // two equations that give T_c from the simulation alone.
     const double T1 = cold.temperature, T2 = hot.temperature;
     const double contact = (r.layerHot * T1 - r.layerCold * T2) / (r.layerHot - r.layerCold + T1 - T2);
-    WARN("worst error " << r.worstError << " K of a 100 K jump; contact " << contact << " K against "
-                        << r.contactExact << " K; energy change " << r.energyChange);
-    // 1.6 % of the jump: the SPH Laplacian on a lattice of H = 2.6 spacings, fronts several
-    // kernels wide (README, Heat: measured error, and what an arithmetic mean gives).
-    CHECK(r.worstError < 1.6);
+    WARN("worst error " << r.worstError << " K of a 100 K jump (" << r.worstAnywhere << " K anywhere); contact "
+                        << contact << " K against " << r.contactExact << " K; energy change " << r.energyChange);
+    // 1 % of the jump in the core (measured 0.59 K): the SPH Laplacian on a lattice of H = 2.6
+    // spacings, fronts several kernels wide (README, Heat: measured error, and what an
+    // arithmetic mean gives); 1.5 % anywhere (1.18 K, at the bar's edges). Without the
+    // Laplacian's scale at the surface (brookshawScale) the outer layer conducted along it at
+    // 77 % of the bulk: 2.9 K off (3.1 K on Wendland C2), the core 1.3 K.
+    CHECK(r.worstError < 1.0);
+    CHECK(r.worstAnywhere < 1.5);
     CHECK(std::fabs(contact - r.contactExact) < 2.0);
     // Heat is exchanged pairwise and antisymmetrically: conserved to float rounding.
     CHECK(std::fabs(r.energyChange) < 1e-6);
     // Error against run time (--full): the same bar, 0.14 m across, and time at 2 cm, 1 cm and
-    // 5 mm (7, 14 and 28 particles across). The error converges: what is left at the bar's
-    // spacing is the free surface's, whose outer layer conducts along it at 77 % of the bulk
-    // (the lattice sum of the Brookshaw weights without the neighbours outside, H = 2.6
-    // spacings), a share of the cross-section that halves with dx.
+    // 5 mm (7, 14 and 28 particles across). The error converges.
     if (test::fullValidation() && kernel == "cubic_spline") {
         double coarser = 1e30;
         for (const double dx : {0.02, 0.01, 0.005}) {
@@ -168,7 +171,7 @@ TEST_CASE("conduction between materials of different heat capacity follows the e
     const Side cold{1000.0, 1.0, 16.9, 300.0}, hot{2000.0, 2.0, 16.9, 400.0};
     const BarResult r = runBar(cold, hot, 0.1);
     WARN("worst error " << r.worstError << " K of a 100 K jump; energy change " << r.energyChange);
-    CHECK(r.worstError < 1.6);
+    CHECK(r.worstError < 1.0);  // as above (measured 0.32 K; 1.30 K before the surface's scale)
     CHECK(std::fabs(r.energyChange) < 1e-6);
 }
 
@@ -225,7 +228,8 @@ TEST_CASE("a wall held at a temperature heats a bar as the erf solution says", "
         worst = std::max(worst, std::fabs(T[i] - exact));
     }
     WARN("held wall: worst error " << worst << " K of a 100 K jump");
-    // 2.5 % of the jump: the held plane sits half a spacing behind the face to first order only
-    // (measured 1.9 K; an insulated wall, or one at the bar's temperature, is off by tens of K).
-    CHECK(worst < 2.5);
+    // 1 % of the jump: the held plane sits half a spacing behind the face to first order only
+    // (measured 0.55 K, 1.9 K before the Laplacian's scale at the surface; an insulated wall,
+    // or one at the bar's temperature, is off by tens of K).
+    CHECK(worst < 1.0);
 }

@@ -62,9 +62,9 @@ TEST_CASE("a bar of one mixture conducts with the mixture's conductivity and hea
         worst = std::max(worst, std::fabs(T[i] - exact));
     }
     MMSIM_MEASURED("mixed bar: worst error " << worst << " K of a 100 K jump against the mixture's erf");
-    // The pure-material bar of heat_conduction_test.cpp keeps within 1.6 K; own-material
-    // constants miss by 25 K at the contact.
-    CHECK(worst < 1.6);
+    // The pure-material bar of heat_conduction_test.cpp keeps within 1 K (measured 0.30 K);
+    // own-material constants miss by 25 K at the contact.
+    CHECK(worst < 1.0);
 }
 
 TEST_CASE("a column of one mixture weighs and rests at the mixture's density", "[validation][mixture]") {

@@ -132,8 +132,7 @@ StefanResult stefanRun(double dx, const std::vector<double>& times, int length =
 
 TEST_CASE("a slab on a hot wall melts with the Stefan front 2 lambda sqrt(a t)", "[validation][phase]") {
     // CI-sized: 1 cm spacing, 30 x 14 x 14. The full length (error against run time) keeps the
-    // bar 0.16 m long and 0.14 m across at 2 cm, 1 cm and 5 mm: what does not converge at a
-    // fixed count across is the free surface's slower conduction along it (the conduction test's).
+    // bar 0.16 m long and 0.14 m across at 2 cm, 1 cm and 5 mm.
     // Both smoothing kernels (the melting scenes use Wendland C2).
     const std::string kernel = GENERATE(as<std::string>(), "cubic_spline", "wendland_c2");
     INFO("kernel " << kernel);
@@ -145,7 +144,8 @@ TEST_CASE("a slab on a hot wall melts with the Stefan front 2 lambda sqrt(a t)",
         MMSIM_MEASURED("Stefan at dx = " << dx << " m: worst " << 100.0 * r.worst << " % in " << r.seconds
                                          << " s wall (CPU)");
         // 5 %: the held plane's offset and the SPH Laplacian on a lattice of H = 2.6 spacings
-        // (the erf tests' 1.6 % of the jump), over a front a few spacings deep.
+        // (the erf tests' 1 % of the jump), over a front a few spacings deep (measured 0.9 %;
+        // 2.4 % before the Laplacian's scale at the surface, brookshawScale).
         CHECK(r.worst < 0.05);
         if (full) CHECK(r.worst < coarser);
         coarser = r.worst;
