@@ -154,8 +154,8 @@ ModeDecay decayOfMode(double dx, Backend backend) {
     }
     sim.particles().uploadFloats(field::concentration, c);
     sim.initialize();
-    // ln A(t) of the box's core (the middle half of its width and depth: the outer layers'
-    // Laplacians lack the neighbours beyond the surface and decay the mode slower) at five
+    // ln A(t) of the box's core (the middle half of its width and depth: the surface layers
+    // decay the mode at their own rate) at five
     // times, after the first 0.02 s, fitted by a line. The amplitude of 0.05 keeps a substep's
     // change of c at 1 mm a dozen float steps of 0.5 (at 0.01: two, and the rate 3 % off).
     double st = 0, sa = 0, stt = 0, sta = 0;
@@ -186,12 +186,12 @@ ModeDecay decayOfMode(double dx, Backend backend) {
 }  // namespace
 
 TEST_CASE("a single mode decays at the rate of the linearised Cahn-Hilliard equation", "[validation][concentration]") {
-    // 12 spacings across the box's width, 24 a wavelength. Within 3 %, the lattice's own error:
-    // Brookshaw's Laplacian on a lattice at H = 2.6 spacings is 2.4 % low at 24 spacings a
-    // wavelength (1.6 % in the limit), and the gradient term takes it twice. Measured 0.5 %
-    // (7.9 % at 4 mm, where the core is 1.5 spacings from the surface; 1.2 % at 1 mm). The
+    // 12 spacings across the box's width, 24 a wavelength. Within 3 %: Brookshaw's Laplacian on
+    // a lattice at H = 2.6 spacings, scaled to its full moment (brookshawScale), is 0.8 % low at
+    // 24 spacings a wavelength, and the gradient term takes it twice. Measured 0.6 % (8.3 % at
+    // 4 mm, where the core is 1.5 spacings from the surface; 1.1 % at 1 mm). The
     // gradient term taken half as large (xi^2 k^2 / 4) is 15 % off; the whole box's mean, its
-    // outer layers included, 13 %.
+    // outer layers included, decays 6 % faster (13 % slower before the scale at the surface).
     const ModeDecay m = decayOfMode(0.002, Backend::Cpu);
     MMSIM_MEASURED("mode at dx = 2 mm: decays at " << m.rate << " 1/s against " << m.exact << " (" << m.run.error * 100
                                                    << " %), " << m.run.particles << " particles, " << m.run.steps
