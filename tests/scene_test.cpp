@@ -242,14 +242,14 @@ TEST_CASE("each shipped scene runs only the modules it uses", "[unit][scene]") {
         CHECK(names == modules);
         // wcsph 4 B, solid_stress 84 B, 4 B more where a solid has artificial stress (its time
         // step's rate) and 116 B where one is on the quadratic fit (its rows and wave rate), heat
-        // and phase_change 8 B each.
+        // and phase_change 12 B each (state, rate or Laplacian, and the Laplacian's scale).
         const bool artificial = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
             return m.model != SolidModel::None && m.artificialStress > 0.0f;
         });
         const bool fit = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
             return m.model != SolidModel::None && m.quadraticFit;
         });
-        CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 104u) + (artificial ? 4u : 0u) +
+        CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 112u) + (artificial ? 4u : 0u) +
                            (fit ? 116u : 0u));
     }
 }
