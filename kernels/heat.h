@@ -39,7 +39,7 @@ struct HeatRateArgs {
     const float* wallTemperature;   // held temperature of each boundary particle, K
     const float* wallConductivity;  // W/(m K); 0: insulated
     KernelParams kernel;
-    const float* laplacianScale;    // s_i of computeLaplacianScale
+    float* scale;                   // s_i of computeHeatScale
     float* temperatureRate;         // out: dT/dt, K/s
 };
 
@@ -57,7 +57,7 @@ MM_INLINE float specificHeatAt(uint32_t i, const HeatRateArgs& a) {
 
 /// s_i of brookshawScale (kernels/sph_kernel.h) over the neighbours heat flows to: the
 /// particles and the conducting walls.
-MM_INLINE void computeLaplacianScale(int i, const HeatRateArgs& a, float* scale) {
+MM_INLINE void computeHeatScale(int i, const HeatRateArgs& a) {
     const Vec3 xi = a.position[i];
     const float H2 = a.kernel.H * a.kernel.H;
     float moment = 0.0f;
@@ -68,7 +68,7 @@ MM_INLINE void computeLaplacianScale(int i, const HeatRateArgs& a, float* scale)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 > 0.0f && a.wallConductivity[b] > 0.0f) moment += a.boundary.volume[b] * brookshawMoment(a.kernel, xib, r2);
         });
-    scale[i] = brookshawScale(moment);
+    a.scale[i] = brookshawScale(moment);
 }
 
 MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
@@ -82,14 +82,14 @@ MM_INLINE void computeTemperatureRate(int i, const HeatRateArgs& a) {
         if (r2 == 0.0f) return;
         const float kij = pairConductance(ki, conductivityAt(j, a));
         const float Vj = a.mass[j] / a.density[j];
-        const float sij = 0.5f * (a.laplacianScale[i] + a.laplacianScale[j]);
+        const float sij = 0.5f * (a.scale[i] + a.scale[j]);
         flux += sij * Vj * kij * (Ti - a.temperature[j]) * dot(xij, kernelGradW(a.kernel, xij, sqrtf(r2))) / (r2 + eps2);
     });
     if (a.boundary.count > 0)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float kib = pairConductance(ki, a.wallConductivity[b]);
-            flux += a.laplacianScale[i] * a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
+            flux += a.scale[i] * a.boundary.volume[b] * kib * (Ti - a.wallTemperature[b]) *
                     dot(xib, kernelGradW(a.kernel, xib, sqrtf(r2))) / (r2 + eps2);
         });
     a.temperatureRate[i] = flux / (a.density[i] * specificHeatAt(uint32_t(i), a));

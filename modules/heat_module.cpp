@@ -38,8 +38,7 @@ void HeatModule::diffuse(StepContext& ctx, float dt) {
                    scale_.data(),
                    rate_.data()};
     if (ctx.time != scaledAt_) {  // the positions hold through a step's substeps
-        float* scale = scale_.data();
-        parallelFor(ctx.backend, "heat_scale", n, MM_DEVICE_LAMBDA(int i) { computeLaplacianScale(i, a, scale); });
+        parallelFor(ctx.backend, "heat_scale", n, MM_DEVICE_LAMBDA(int i) { computeHeatScale(i, a); });
         scaledAt_ = ctx.time;
     }
     parallelFor(ctx.backend, "heat_rate", n, MM_DEVICE_LAMBDA(int i) { computeTemperatureRate(i, a); });

@@ -31,7 +31,7 @@ public:
 private:
     DeviceArray<HeatMaterial> materials_;
     DeviceArray<float> rate_;  // dT/dt, kept apart so that every particle reads the old temperatures
-    DeviceArray<float> scale_;  // s_i of computeLaplacianScale, once a step
+    DeviceArray<float> scale_;  // s_i of computeHeatScale, once a step
     double scaledAt_ = -1.0;    // the step (its end time) scale_ holds
     float maxDiffusivity_;     // m^2/s
 };
