@@ -51,7 +51,9 @@ double maxDifference(const Simulation& a, const Simulation& b, const char* name,
 }
 
 /// Steps a scene on both backends with the CPU's time steps and compares them (see the top).
-void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu) {
+/// The first step's accelerations agree to 1e-4 of the largest, or of `accelerationFloor` in a
+/// scene at rest, whose sums cancel to their rounding.
+void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu, double accelerationFloor = 0.0) {
     const double dx = scene.simulation.particleSpacing;
     cpu.initialize();
     gpu.initialize();
@@ -65,7 +67,7 @@ void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu
     const double da = maxDifference(cpu, gpu, field::acceleration, &aScale);
     const double drho = maxDifference(cpu, gpu, field::density, &rhoScale);
     WARN("after 1 step: max |a_cpu - a_gpu| = " << da << " m/s^2 of " << aScale << "; max |rho diff| = " << drho);
-    CHECK(da <= 1e-4 * aScale);  // <=: a scene at rest has no acceleration at all
+    CHECK(da <= 1e-4 * std::max(aScale, accelerationFloor));  // <=: a scene at rest may have none at all
     CHECK(drho < 1e-6 * rhoScale);
 
     for (int s = 0; s < steps; ++s) {
@@ -123,8 +125,12 @@ void checkJellyParity(std::vector<std::string> overrides) {
     }
     const double rms = std::sqrt(sumSq / double(xc.size()));
     WARN("after the impact (t = " << cpu.time() << " s): RMS particle difference " << rms / dx << " spacings");
+    // The impact makes the particles' paths chaotic: on the CPU alone, positions moved by 3e-8 m
+    // (what the backends differ by after the free fall) ended 0.21 spacings apart (RMS), and the
+    // three bodies' centres up to 0.054 spacings (the fit, 2026-12-20). A wrong force on the GPU
+    // moves a body's centre by spacings.
     for (int m = 0; m < 3; ++m)
-        for (int k = 0; k < 3; ++k) CHECK(std::fabs(com[m][0][k] - com[m][1][k]) / count[m] < 0.01 * dx);
+        for (int k = 0; k < 3; ++k) CHECK(std::fabs(com[m][0][k] - com[m][1][k]) / count[m] < 0.1 * dx);
 }
 }  // namespace
 
@@ -203,7 +209,10 @@ TEST_CASE("CPU and CUDA backends agree on concentrations (a separating mixture)"
         }
         s->particles().uploadFloats("concentration", c);
     }
-    checkParity(scene, 300, cpu, gpu);
+    // At rest the pressure terms, c0^2 (drho / rho) / h, are of order 1 m/s^2 at the box's faces
+    // and cancel to some 1e-5 m/s^2 (measured 1.3e-5 on each backend, 1.4e-5 apart on an H200):
+    // their rounding, which the floor of 1 m/s^2 takes.
+    checkParity(scene, 300, cpu, gpu, 1.0);
     const double worst = maxDifference(cpu, gpu, "concentration", nullptr);
     WARN("concentrations: CPU and CUDA within " << worst);
     CHECK(worst < 1e-3);
