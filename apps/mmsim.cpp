@@ -105,7 +105,10 @@ int cmdCheck(const CommonOptions& o) {
         estimate["first_time_step_s"] = e.firstTimeStep;
         estimate["first_time_step_bound"] = e.firstBound;
         estimate["steps_per_frame"] = std::lround(e.stepsPerFrame);
+        estimate["smallest_time_step_s"] = e.smallestTimeStep;
+        estimate["smallest_time_step_bound"] = e.smallestBound;
         estimate["steps"] = std::lround(e.steps);
+        estimate["steps_range"] = {std::lround(e.fewestSteps), std::lround(e.mostSteps)};
         estimate[backendName(b)] = {{"seconds_per_step", e.secondsPerStep}, {"wall_s", e.wallSeconds},
                                     {"assumption", e.assumption}};
     }

@@ -140,10 +140,15 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     // steps shows at once, not after hours.
     const CostEstimate cost =
         estimateCost(sim, options.backend, scene.simulation.fps, lastFrame - std::max(result.resumedFrom, 0));
-    spdlog::info("estimate: {} steps ({} a frame, time step {} s at the start, set by the {} bound), about {} on "
-                 "this backend",
-                 std::lround(cost.steps), std::lround(cost.stepsPerFrame), formatNumber(cost.firstTimeStep),
-                 cost.firstBound, formatDuration(cost.wallSeconds));
+    spdlog::info("estimate: {} steps, about {} on this backend (time step {} s at the start, set by the {} bound: {} "
+                 "steps a frame)",
+                 std::lround(cost.steps), formatDuration(cost.wallSeconds), formatNumber(cost.firstTimeStep),
+                 cost.firstBound, std::lround(cost.stepsPerFrame));
+    if (cost.mostSteps > cost.fewestSteps)
+        spdlog::info("estimate: between {} steps at the initial time step and {} at the smallest the {} bound allows "
+                     "({} s)",
+                     std::lround(cost.fewestSteps), std::lround(cost.mostSteps), cost.smallestBound,
+                     formatNumber(cost.smallestTimeStep));
     if (cost.stepsPerFrame > kManyStepsPerFrame) spdlog::warn("{}", manyStepsWarning(cost));
 
     std::vector<std::string> materialNames;

@@ -11,6 +11,7 @@ namespace mmsim {
 
 SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing, float cfl)
     : solids_(backend, 0),
+      hostSolids_(solids),
       anyQuadraticFit_(std::any_of(solids.begin(), solids.end(),
                                    [](const SolidMaterial& m) { return m.model != SolidModel::None && m.quadraticFit; })),
       anyArtificialStress_(std::any_of(solids.begin(), solids.end(),
@@ -97,6 +98,19 @@ Module::StepBound SolidStressModule::maxTimeStep(const StepContext& ctx) const {
     if (anyArtificialStress_ && artificialRate_.size() >= std::size_t(n)) {
         const float rate = reduceMax(ctx.backend, artificialRate_.data(), n);
         if (rate > 0.0f && cfl_ / rate < bound.dt) bound = {cfl_ / rate, "artificial_stress"};
+    }
+    return bound;
+}
+
+Module::StepBound SolidStressModule::smallestTimeStep(const KernelParams& kernel) const {
+    // Coincident, a pair weighs f = W(0) / W(dp), its largest: the fit weighs its artificial
+    // stress by f^4 - 1, the SPH sums by f^4 (artificialStressRate).
+    const float f = kernelW(kernel, 0.0f) / kernelW(kernel, spacing_), f4 = f * f * f * f;
+    StepBound bound;
+    for (const SolidMaterial& m : hostSolids_) {
+        if (m.model == SolidModel::None || !(m.artificialStress > 0.0f)) continue;
+        const float dt = cfl_ / artificialStressRate(m, m.quadraticFit ? f4 - 1.0f : f4, kernel);
+        if (dt < bound.dt) bound = {dt, "artificial_stress"};
     }
     return bound;
 }

@@ -26,10 +26,13 @@ public:
     void computeState(StepContext& ctx) override;
     void addForces(StepContext& ctx) override;
     StepBound maxTimeStep(const StepContext& ctx) const override;
+    /// The artificial stress's bound with a pair closed to one point.
+    StepBound smallestTimeStep(const KernelParams& kernel) const override;
     std::size_t scratchBytesPerParticle() const override;
 
 private:
     DeviceArray<SolidMaterial> solids_;
+    std::vector<SolidMaterial> hostSolids_;
     bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
     bool anyArtificialStress_;  // artificialRate_ exists only with it
     // Per particle, this step only:

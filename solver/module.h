@@ -60,6 +60,10 @@ public:
     /// The largest time step this module's physics allows (viscous, elastic-wave), and the name
     /// of that bound, under which a run's summary counts the steps it set.
     virtual StepBound maxTimeStep(const StepContext&) const { return {}; }
+    /// The shortest step maxTimeStep can come to in this scene whatever the motion, where the
+    /// physics stiffens as the run goes (artificial stress where a pair in tension closes in):
+    /// the other end of the cost estimate (driver/cost_estimate.h). Unbounded by default.
+    virtual StepBound smallestTimeStep(const KernelParams&) const { return {}; }
     /// Explicit diffusion (heat, phase) whose stable step is shorter than the motion's runs in
     /// substeps of at most this length after endStep, so that it does not shorten the step.
     virtual float maxDiffusionStep(const StepContext&) const { return std::numeric_limits<float>::infinity(); }

@@ -20,6 +20,7 @@ Simulation::Simulation(const SimulationSetup& s)
       boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), restDensity_(s.backend, 0),
       speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
+    particleSpacing_ = s.particleSpacing;
     wallSpacing_ = s.particleSpacing;
     std::vector<float> restDensity;
     for (const WcsphMaterial& m : s.materials) {

@@ -103,6 +103,7 @@ public:
     const ParticleStore& boundaryParticles() const { return boundary_; }
     Backend backend() const { return backend_; }
     const KernelParams& kernel() const { return kernel_; }
+    float particleSpacing() const { return particleSpacing_; }
 
     struct ActiveModule {
         const ModuleSpec* spec;
@@ -132,6 +133,7 @@ private:
     Vec3 gravity_;
     TimeStepLimits limits_;
     float maxSignalSpeed_ = 0.0f;
+    float particleSpacing_ = 0.0f;
     float wallSpacing_ = 0.0f;  // the walls' lattice spacing (keepOutOfWalls); 0 keeps no guard
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;

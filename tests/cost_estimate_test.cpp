@@ -1,5 +1,6 @@
 // The cost `mmsim check` and `mmsim run` state before a run: the steps it takes, from the
-// initial time step, against the steps the run then takes.
+// initial time step (and the smallest a module's bound can come to), against the steps the
+// run then takes.
 #include <catch2/catch.hpp>
 
 #include "driver/cost_estimate.h"
@@ -38,4 +39,35 @@ TEST_CASE("a frame of more than 1e5 steps is named with the values that cause it
     CHECK(warning.find("speed of sound") != std::string::npos);
     CHECK(e.firstBound == "cfl");  // the sound speed's bound, named in the warning
     CHECK(warning.find("set by the cfl bound") != std::string::npos);
+}
+
+TEST_CASE("with artificial stress the estimate spans the initial step and the stiffest", "[unit][cost]") {
+    // An elastic block on the SPH sums with artificial stress 0.3, dropped on its edge: its
+    // pairs in tension may close in, and the artificial stress's step (c_P sqrt(1 + eps f^4) / h)
+    // shortens, at most to that of a pair closed to one point, f = W(0) / W(dp). The run's
+    // steps lie between the counts at the initial and at that smallest step.
+    const Scene scene = parseScene(nlohmann::json::parse(R"({
+      "name": "dropped_block",
+      "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 25},
+      "materials": {"block": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3,
+                              "stress_operators": "sph", "artificial_stress": 0.3}},
+      "sources": [{"shape": "box", "min": [0, 0.05, 0], "max": [0.1, 0.15, 0.1], "material": "block", "rotation": [0, 0, 20]}],
+      "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.1, -0.04, -0.1], "max": [0.3, 0.0, 0.2], "friction": 0.5}]
+    })"));
+    const SimulationSetup setup = buildSetup(scene, Backend::Cpu);
+    Simulation sim(setup);
+    sim.initialize();
+    const CostEstimate e = estimateCost(sim, Backend::Cpu, scene.simulation.fps, scene.simulation.frames);
+    const KernelParams& k = sim.kernel();
+    const double f = kernelW(k, 0.0f) / kernelW(k, 0.01f);
+    const double stiffest = setup.timeStep.cfl * 0.5 * k.H /
+                            (setup.solids[0].waveSpeed * std::sqrt(1.0 + 0.3 * f * f * f * f));
+    CHECK(e.smallestBound == "artificial_stress");
+    CHECK(e.smallestTimeStep == Approx(stiffest).epsilon(1e-5));
+    CHECK(e.steps == Approx(std::sqrt(e.fewestSteps * e.mostSteps)));
+    sim.advanceTo(scene.simulation.frames / scene.simulation.fps);  // through the impact at about 0.1 s
+    INFO("measured: " << sim.stats().steps << " steps, estimated " << e.steps << " within " << e.fewestSteps << " to "
+                      << e.mostSteps);
+    CHECK(sim.stats().steps >= e.fewestSteps);
+    CHECK(sim.stats().steps <= e.mostSteps);
 }
