@@ -9,9 +9,9 @@
 
 namespace mmsim {
 
-SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing, float cfl)
+SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids,
+                                     const std::vector<uint32_t>& particleMaterials, float particleSpacing, float cfl)
     : solids_(backend, 0),
-      hostSolids_(solids),
       anyQuadraticFit_(std::any_of(solids.begin(), solids.end(),
                                    [](const SolidMaterial& m) { return m.model != SolidModel::None && m.quadraticFit; })),
       anyArtificialStress_(std::any_of(solids.begin(), solids.end(),
@@ -19,6 +19,10 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
       rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0), artificialRate_(backend, 0),
       spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
+    std::vector<bool> present(solids.size(), false);
+    for (uint32_t m : particleMaterials) present[m] = true;
+    for (std::size_t m = 0; m < solids.size(); ++m)
+        if (present[m]) presentSolids_.push_back(solids[m]);
 }
 
 std::size_t SolidStressModule::scratchBytesPerParticle() const {
@@ -107,7 +111,7 @@ Module::StepBound SolidStressModule::smallestTimeStep(const KernelParams& kernel
     // stress by f^4 - 1, the SPH sums by f^4 (artificialStressRate).
     const float f = kernelW(kernel, 0.0f) / kernelW(kernel, spacing_), f4 = f * f * f * f;
     StepBound bound;
-    for (const SolidMaterial& m : hostSolids_) {
+    for (const SolidMaterial& m : presentSolids_) {
         if (m.model == SolidModel::None || !(m.artificialStress > 0.0f)) continue;
         const float dt = cfl_ / artificialStressRate(m, m.quadraticFit ? f4 - 1.0f : f4, kernel);
         if (dt < bound.dt) bound = {dt, "artificial_stress"};
@@ -189,7 +193,7 @@ ModuleSpec solidStressModuleSpec() {
     m.particleFields = {stress, gradient};
     m.reads = {field::phase};  // the phase blend of (24, 26)
     m.create = [](const SimulationSetup& s) {
-        return std::make_unique<SolidStressModule>(s.backend, s.solids, s.particleSpacing, s.timeStep.cfl);
+        return std::make_unique<SolidStressModule>(s.backend, s.solids, s.material, s.particleSpacing, s.timeStep.cfl);
     };
     return m;
 }

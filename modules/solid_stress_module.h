@@ -18,7 +18,10 @@ inline const char* const stress = "stress";
 
 class SolidStressModule : public Module {
 public:
-    SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids, float particleSpacing, float cfl);
+    /// `particleMaterials`: each particle's material, so that a material no particle has sets
+    /// no bound.
+    SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids,
+                      const std::vector<uint32_t>& particleMaterials, float particleSpacing, float cfl);
     /// Before the densities: the fit and the velocity gradient, whose trace the solids'
     /// continuity equation takes.
     void computeKinematics(StepContext& ctx) override;
@@ -32,7 +35,7 @@ public:
 
 private:
     DeviceArray<SolidMaterial> solids_;
-    std::vector<SolidMaterial> hostSolids_;
+    std::vector<SolidMaterial> presentSolids_;  // those some particle has, for smallestTimeStep
     bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
     bool anyArtificialStress_;  // artificialRate_ exists only with it
     // Per particle, this step only:
