@@ -10,8 +10,8 @@
 // The jelly (elastic and plastic solids, stress module) is held to the same bounds in free
 // fall, and so is a spinning cube with the quadratic fit of the solids' operators. Through its impact on the floor, contact and plastic yield are switches: rounding flips
 // single particles to the other side of them, so particles then differ by up to a spacing (RMS
-// 0.1 spacing on an H100), while the bodies agree: each jelly's centre of mass within 1 % of a
-// spacing.
+// 0.1 spacing on an H100), while the bodies agree: each jelly's centre of mass within 10 % of a
+// spacing, above what the impact's own chaos moves it (checkJellyParity).
 // Tagged [gpu]: it needs a CUDA device (ctest label gpu).
 #include <catch2/catch.hpp>
 #include <algorithm>
