@@ -21,7 +21,6 @@ Simulation::Simulation(const SimulationSetup& s)
       speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
     particleSpacing_ = s.particleSpacing;
-    wallSpacing_ = s.particleSpacing;
     std::vector<float> restDensity;
     for (const WcsphMaterial& m : s.materials) {
         maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
@@ -258,7 +257,7 @@ void Simulation::step(float dt) {
     const Vec3* a = particles_.get<Vec3>(field::acceleration);
     Vec3* x = particles_.get<Vec3>(field::position);
     const BoundaryView boundary = context(dt).boundary;
-    const float wallSpacing = boundary.count > 0 ? wallSpacing_ : 0.0f;
+    const float wallSpacing = boundary.count > 0 ? particleSpacing_ : 0.0f;
     parallelFor(backend_, "kick_drift", n, MM_DEVICE_LAMBDA(int i) {
         halfKick(i, v, a, dt);
         drift(i, x, v, dt);

@@ -133,8 +133,7 @@ private:
     Vec3 gravity_;
     TimeStepLimits limits_;
     float maxSignalSpeed_ = 0.0f;
-    float particleSpacing_ = 0.0f;
-    float wallSpacing_ = 0.0f;  // the walls' lattice spacing (keepOutOfWalls); 0 keeps no guard
+    float particleSpacing_ = 0.0f;  // also the walls' lattice spacing (keepOutOfWalls)
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<ActiveModule> modules_;
