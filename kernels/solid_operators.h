@@ -39,7 +39,7 @@ namespace mmsim {
 /// by 1 / (S_i h), and whether the walls are members of the fit this step (wallsInFit).
 struct SolidOperatorRows {
     float r[3][9];
-    int wallContact;  // 1: the walls were in the gradient, so their adjoint push acts in the force
+    float wallWeight;  // the walls' share in the gradient (wallContactWeight), and so in the adjoint push
 };
 
 /// Ridge added to the quadratic diagonal of the normalised moment matrix: it keeps the fit
@@ -144,6 +144,20 @@ MM_INLINE Vec3 wallGhostVelocityOffset(Vec3 vi, Vec3 wallNormal) {
 /// hold it off the floor.
 constexpr float kWallContactSpacings = 1.25f;
 
+/// Over the last this many spacings of that reach the walls' members come in with a weight
+/// rising smoothly from 0 to 1, so that their push grows from nothing as a particle closes in.
+/// Switched on whole at the reach, the push of a compressed particle's stress appeared and
+/// vanished there at full strength, more on the way out than on the way in, and a body landing
+/// on its edge was pumped until its density exploded (README, Solids).
+constexpr float kWallContactRamp = 0.25f;
+
+/// The walls' weight in particle i's fit for its nearest wall particle at distance r: 0 beyond
+/// `reach`, 1 within reach - ramp, a smoothstep between.
+MM_INLINE float wallContactWeight(float r, float reach, float ramp) {
+    const float t = fminf(1.0f, fmaxf(0.0f, (reach - r) / ramp));
+    return t * t * (3.0f - 2.0f * t);
+}
+
 /// Whether a wall in reach (kWallContactSpacings) is in contact with particle i, and so a
 /// member of its fit: while it approaches the wall, or while its stress presses on it,
 /// n . sigma_i n < 0 for the total stress sigma = s - p I. A mirror held in the fit as the body
@@ -168,6 +182,7 @@ struct SolidOperatorArgs {
     GridView grid;
     BoundaryView boundary;  // walls: members of the fit (see wallGhostVelocityOffset)
     float contactDistance;  // a wall particle closer than this touches (kWallContactSpacings)
+    float contactRamp;      // the outer part of that reach, where it touches in part (kWallContactRamp)
     KernelParams kernel;
     SolidOperatorRows* rows;  // out: B_i; null when no material uses the fit
     Mat3* gradient;           // out: (grad u)_ab = du_a / dx_b
@@ -220,12 +235,13 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             wallNormal -= a.boundary.volume[b] * kernelGradW(a.kernel, xib, sqrtf(r2));
             nearestWall2 = r2 < nearestWall2 ? r2 : nearestWall2;
         });
-    B.wallContact = nearestWall2 < a.contactDistance * a.contactDistance &&
-                    wallsInFit(vi, wallNormal, a.stress[i], a.pressure[i]);
-    if (B.wallContact)
+    B.wallWeight = wallsInFit(vi, wallNormal, a.stress[i], a.pressure[i])
+                       ? wallContactWeight(sqrtf(nearestWall2), a.contactDistance, a.contactRamp)
+                       : 0.0f;
+    if (B.wallWeight > 0.0f)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            addMoment(a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib);
+            addMoment(B.wallWeight * a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib);
         });
     const Vec3 ghostOffset = wallGhostVelocityOffset(vi, wallNormal);
     // The linear fit's rows from the first three moments; false where they are ill-conditioned.
@@ -284,10 +300,10 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
         if (r2 == 0.0f || a.material[j] != mi) return;
         addMember(a.mass[j] / a.density[j] * kernelW(a.kernel, sqrtf(r2)), xij, a.velocity[j] - vi);
     });
-    if (B.wallContact)
+    if (B.wallWeight > 0.0f)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            addMember(a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib, ghostOffset);
+            addMember(B.wallWeight * a.boundary.volume[b] * kernelW(a.kernel, sqrtf(r2)), xib, ghostOffset);
         });
     // Gain cap: where h sum_j |w_ij| exceeds kQuadraticFitGainCap (at corners, and where an
     // impact crowds a neighbourhood), the rows are blended with the linear fit's, also exact
@@ -317,7 +333,7 @@ MM_INLINE void multiplyStressIntoRows(int i, SolidOperatorRows* rows, const SymT
     const Mat3 sigma = toMat3(SymTensor{s.xx - p, s.yy - p, s.zz - p, s.xy, s.yz, s.xz});
     const SolidOperatorRows B = rows[i];
     SolidOperatorRows T;
-    T.wallContact = B.wallContact;
+    T.wallWeight = B.wallWeight;
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 9; ++c)
             T.r[r][c] = sigma.m[r][0] * B.r[0][c] + sigma.m[r][1] * B.r[1][c] + sigma.m[r][2] * B.r[2][c];
@@ -402,14 +418,14 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
     // Coulomb friction takes this push as the normal one where it pushes. It is not clipped
     // where it pulls: a particle's share of the contact alternates in sign between the layers
     // near a sheared contact, and clipping the pulls lifted a sliding block off the floor.
-    if (Ti.wallContact) {
+    if (Ti.wallWeight > 0.0f) {
         Vec3 wallTraction{0.0f, 0.0f, 0.0f}, wallNormal{0.0f, 0.0f, 0.0f};
         float mu = 0.0f;
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, a.kernel.H * a.kernel.H,
                          [&](uint32_t b, Vec3 xib, float r2) {
                              if (r2 == 0.0f) return;
                              const float r = sqrtf(r2);
-                             const float vw = a.boundary.volume[b] * kernelW(a.kernel, r);
+                             const float vw = Ti.wallWeight * a.boundary.volume[b] * kernelW(a.kernel, r);
                              wallTraction += vw * operatorWeight(Ti, (-invh) * xib);
                              wallNormal -= a.boundary.volume[b] * kernelGradW(a.kernel, xib, r);
                              mu = mu > a.boundary.friction[b] ? mu : a.boundary.friction[b];

@@ -204,25 +204,37 @@ TEST_CASE("the elastic jelly at 4 mm survives its corner impact with artificial 
     CHECK(risen > 0.04);
 }
 
-TEST_CASE("the elastic jelly lands again and again without its density exploding", "[.slow][solid][wall]") {
-    // configs/jelly.json's elastic jelly alone at 8 mm, through its corner impact and the hops
-    // after it, to t = 0.8 s. On `quadratic_fit` it stops with exit 70 (the density past 1.5 rho0
-    // at a particle of its lower edge on the floor) at t = 0.48 s, 0.62 s at cfl 0.32; at cfl
-    // 0.2 it reaches 0.8 s, compressed by 0.40 at its worst; the whole scene at its own 4 mm
-    // stopped at 0.305 s on the CPU and 0.325 s on an H200 (2026-12-20). On `sph` it lands with
-    // compressions up to 0.30. Hidden until the fit's contact holds: about 2 min on 2 threads.
-    for (const char* operators : {"sph", "quadratic_fit"}) {
-        const Scene scene = test::loadConfig(
-            "jelly.json", {R"(sources=[{"shape": "box", "min": [0.05, 0.15, 0.05], "max": [0.15, 0.25, 0.15],
-                                        "material": "elastic_jelly", "rotation": [0, 0, 20]}])",
-                           "simulation.particle_spacing=0.008",
-                           std::string("materials.elastic_jelly.stress_operators=") + operators});
-        Simulation sim(buildSetup(scene, test::backend()));
-        sim.initialize();
-        INFO(operators);
-        REQUIRE_NOTHROW(sim.advanceTo(0.8));
-        MMSIM_MEASURED(operators << ": largest compression " << sim.stats().maxCompression << " in " << sim.stats().steps
-                                 << " steps");
-        CHECK(sim.stats().maxCompression < 0.35);
-    }
+namespace {
+/// configs/jelly.json's elastic jelly alone at 8 mm, on the operators given, run to time t;
+/// returns its largest compression rho / rho0 - 1.
+double elasticJellyLandings(const char* operators, double t) {
+    const Scene scene = test::loadConfig(
+        "jelly.json", {R"(sources=[{"shape": "box", "min": [0.05, 0.15, 0.05], "max": [0.15, 0.25, 0.15],
+                                    "material": "elastic_jelly", "rotation": [0, 0, 20]}])",
+                       "simulation.particle_spacing=0.008",
+                       std::string("materials.elastic_jelly.stress_operators=") + operators});
+    Simulation sim(buildSetup(scene, test::backend()));
+    sim.initialize();
+    INFO(operators);
+    REQUIRE_NOTHROW(sim.advanceTo(t));
+    MMSIM_MEASURED(operators << ": largest compression " << sim.stats().maxCompression << " in " << sim.stats().steps
+                             << " steps to t = " << t << " s");
+    return sim.stats().maxCompression;
+}
+}  // namespace
+
+TEST_CASE("the elastic jelly lands on its edge on the fit without its density exploding", "[validation][solid][wall]") {
+    // Through the corner impact and the first hops after it. With the walls switched into the
+    // fit whole at 1.25 spacings, a particle of the lower edge hovered there, pumped by the push
+    // of its stress appearing and vanishing, and the run stopped with exit 70 (density past
+    // 1.5 rho0) at t = 0.48 s; with the ramp (kWallContactRamp) it reaches 0.8 s, compressed by
+    // 0.25 at its worst (`sph`: 0.30). About 1 min on 2 threads.
+    CHECK(elasticJellyLandings("quadratic_fit", 0.55) < 0.35);
+}
+
+TEST_CASE("the elastic jelly lands again and again on both operators", "[.slow][solid][wall]") {
+    // To t = 0.8 s, the hops after the impact included (2026-12-20: fit 0.25, sph 0.30). The
+    // whole scene at its own 4 mm stopped on the fit at 0.325 s on an H200 before the ramp.
+    // About 3 min on 2 threads.
+    for (const char* operators : {"sph", "quadratic_fit"}) CHECK(elasticJellyLandings(operators, 0.8) < 0.35);
 }
