@@ -10,6 +10,7 @@ set(mmsim_test_costs
   "^hydrostatic tank" 130
   "^liquids that mix" 35
   "^dam break" 45
+  "^the elastic jelly lands" 60
   "^an elastic block dropped" 40
   "^a block sliding" 30
   "^an elastic block at rest" 20)
