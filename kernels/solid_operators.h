@@ -36,7 +36,7 @@
 namespace mmsim {
 
 /// B_i: the three rows of the inverse moment matrix that give the linear coefficients, scaled
-/// by 1 / (S_i h), and whether the walls are members of the fit this step (wallsInFit).
+/// by 1 / (S_i h), and the walls' weight in the fit this step (wallsInFit, wallContactWeight).
 struct SolidOperatorRows {
     float r[3][9];
     float wallWeight;  // the walls' share in the gradient (wallContactWeight), and so in the adjoint push

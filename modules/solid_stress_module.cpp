@@ -46,8 +46,9 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
                         p.get<SymTensor>(field::stress), p.get<float>(field::pressure), p.find<float>(field::phase),
                         ctx.grid, ctx.boundary,
-                        kWallContactSpacings * spacing_, kWallContactRamp * spacing_, ctx.kernel, anyQuadraticFit_ ? rows_.data() : nullptr,
-                        p.get<Mat3>(field::solidVelocityGradient), anyQuadraticFit_ ? waveRate_.data() : nullptr};
+                        kWallContactSpacings * spacing_, kWallContactRamp * spacing_, ctx.kernel,
+                        anyQuadraticFit_ ? rows_.data() : nullptr, p.get<Mat3>(field::solidVelocityGradient),
+                        anyQuadraticFit_ ? waveRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
 }
 
