@@ -3,7 +3,7 @@
 # alternating (A, B, A, B, ...) so that both see the same clocks and thermals, and prints
 # ms/step per case for each round and the ratio B / A of the per-case best.
 #   scripts/bench_compare.sh MMSIM_A MMSIM_B [backend] [rounds]
-#   BENCH_CASES and BENCH_STEPS as for scripts/bench.sh
+#   BENCH_CASES, BENCH_STEPS and BENCH_CONFIGS as for scripts/bench.sh (both builds read the same scenes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 a=$1
