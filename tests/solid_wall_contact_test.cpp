@@ -234,8 +234,7 @@ TEST_CASE("the elastic jelly lands on its edge on the fit without its density ex
 
 TEST_CASE("the elastic jelly lands again and again on both operators", "[.slow][solid][wall]") {
     // To t = 0.8 s, the hops after the impact included (2026-12-20: fit 0.25 in 7,251 steps,
-    // sph 0.30 in 5,085). The
-    // whole scene at its own 4 mm stopped on the fit at 0.325 s on an H200 before the ramp.
-    // About 3 min on 2 threads.
+    // sph 0.30 in 5,085). The whole scene at its own 4 mm stopped on the fit at 0.325 s on an
+    // H200 before the ramp. About 2 min on 2 threads.
     for (const char* operators : {"sph", "quadratic_fit"}) CHECK(elasticJellyLandings(operators, 0.8) < 0.35);
 }
