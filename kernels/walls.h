@@ -32,6 +32,24 @@ MM_INLINE Vec3 wallFriction(Vec3 push, Vec3 velocity, float mu, float dt) {
     return (-(limit < stop ? limit : stop) / speed) * vt;
 }
 
+/// Coulomb friction on a solid, whose limit mu |a_n| takes the walls' normal push a_n and
+/// counts against it the share of their whole push that already resists the sliding (the
+/// tangential part of the walls' pressure terms, opposite the motion): Coulomb bounds the
+/// walls' whole resistance, not what they add to it. A share along the motion leaves the
+/// limit as it is: it stands in for the body's own missing pressure gradient (Adami et al. 2012).
+MM_INLINE Vec3 wallFrictionOfSolid(Vec3 normalPush, Vec3 push, Vec3 velocity, float mu, float dt) {
+    const float pushLength = length(normalPush);
+    if (!(mu > 0.0f && dt > 0.0f && pushLength > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
+    const Vec3 n = (1.0f / pushLength) * normalPush;
+    const Vec3 vt = velocity - dot(velocity, n) * n;
+    const float speed = length(vt);
+    if (!(speed > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
+    const float along = dot(push, vt) / speed;
+    const float limit = mu * pushLength + (along < 0.0f ? along : 0.0f), stop = speed / dt;
+    if (!(limit > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
+    return (-(limit < stop ? limit : stop) / speed) * vt;
+}
+
 /// Keeps a particle's centre out of the walls: a wall is the union of its particles' lattice
 /// cells (cubes of side `spacing`, which tile a sampled box exactly). A centre inside a cell
 /// goes out through the nearest of the cell's faces that no other wall cell covers, onto it,

@@ -135,13 +135,12 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
             const double slowed = v0 - meanSpeedX(sim), expected = mu * g * t;
             MMSIM_MEASURED(operators << ", mu = " << mu << ": slowed by " << slowed << " m/s in " << t << " s against mu g t = "
                            << expected);
-            // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, the quadratic
-            // fit within 10 % (measured -0.6 %; the normal force breathes with the block's vertical
-            // oscillation from its release). The SPH sums within 20 % (measured +18 %; +29 % while
-            // Coulomb's limit took the walls' whole push, its tangential share included): the rest
-            // is that share itself, which slows the block (README, Solids).
-            const bool fit = std::string(operators) == "quadratic_fit";
-            CHECK(std::fabs(slowed - expected) < std::max((fit ? 0.1 : 0.2) * expected, 0.01));
+            // Without friction: within 0.01 m/s (measured 3e-4 and 6e-4). With it, within 10 %
+            // (the normal force breathes with the block's vertical oscillation from its release):
+            // the quadratic fit -0.6 %, the SPH sums +2.2 %. The SPH sums were +18 % while the
+            // walls' push that already resisted the sliding came on top of Coulomb's limit
+            // (wallFrictionOfSolid), and +29 % while the limit took the walls' whole push.
+            CHECK(std::fabs(slowed - expected) < std::max(0.1 * expected, 0.01));
         }
     }
 }
