@@ -20,24 +20,13 @@ struct BoundaryView {
 /// the tangential deceleration, which opposes the velocity along the wall (normal to the
 /// push) and is capped at |u_t| / dt so that it stops a particle but never reverses it.
 /// Unlike a wall viscosity it does not weaken as the spacing shrinks: what a granular floor
-/// needs. Returns the deceleration to add; zero at the initial state (dt = 0).
-MM_INLINE Vec3 wallFriction(Vec3 push, Vec3 velocity, float mu, float dt) {
-    const float pushLength = length(push);
-    if (!(mu > 0.0f && dt > 0.0f && pushLength > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
-    const Vec3 n = (1.0f / pushLength) * push;
-    const Vec3 vt = velocity - dot(velocity, n) * n;
-    const float speed = length(vt);
-    if (!(speed > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
-    const float limit = mu * pushLength, stop = speed / dt;
-    return (-(limit < stop ? limit : stop) / speed) * vt;
-}
-
-/// Coulomb friction on a solid, whose limit mu |a_n| takes the walls' normal push a_n and
-/// counts against it the share of their whole push that already resists the sliding (the
-/// tangential part of the walls' pressure terms, opposite the motion): Coulomb bounds the
-/// walls' whole resistance, not what they add to it. A share along the motion leaves the
-/// limit as it is: it stands in for the body's own missing pressure gradient (Adami et al. 2012).
-MM_INLINE Vec3 wallFrictionOfSolid(Vec3 normalPush, Vec3 push, Vec3 velocity, float mu, float dt) {
+/// needs. A solid passes the walls' whole push too (`push`): the part of it that already
+/// resists the sliding counts against the limit, since Coulomb bounds the walls' whole
+/// resistance; a part along the motion leaves the limit whole, as it stands in for the body's
+/// own missing pressure gradient (Adami et al. 2012). Returns the deceleration to add; zero at
+/// the initial state (dt = 0).
+MM_INLINE Vec3 wallFriction(Vec3 normalPush, Vec3 velocity, float mu, float dt,
+                            Vec3 push = Vec3{0.0f, 0.0f, 0.0f}) {
     const float pushLength = length(normalPush);
     if (!(mu > 0.0f && dt > 0.0f && pushLength > 0.0f)) return Vec3{0.0f, 0.0f, 0.0f};
     const Vec3 n = (1.0f / pushLength) * normalPush;

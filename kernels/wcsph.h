@@ -233,7 +233,7 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// n = -sum_b V_b grad W_ib, and only where it presses: the push also has a tangential share,
 /// the walls standing in for the body's missing half of the pressure gradient (Adami et al.
 /// 2012), which is no normal load; where it resists the sliding it counts against the limit
-/// (wallFrictionOfSolid).
+/// (wallFriction).
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
@@ -295,7 +295,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
             acc += push;
             const float n2 = dot(normal, normal), pressing = n2 > 0.0f ? dot(push, normal) / n2 : 0.0f;
             if (!mi.coulombOnNormalPush) acc += wallFriction(push, vi, mu, a.dt);
-            else if (pressing > 0.0f) acc += wallFrictionOfSolid(pressing * normal, push, vi, mu, a.dt);
+            else if (pressing > 0.0f) acc += wallFriction(pressing * normal, vi, mu, a.dt, push);
         }
     }
     a.acceleration[i] = acc;

@@ -139,7 +139,7 @@ TEST_CASE("a block sliding on the floor decelerates at mu g, and not at all with
             // (the normal force breathes with the block's vertical oscillation from its release):
             // the quadratic fit -0.6 %, the SPH sums +2.2 %. The SPH sums were +18 % while the
             // walls' push that already resisted the sliding came on top of Coulomb's limit
-            // (wallFrictionOfSolid), and +29 % while the limit took the walls' whole push.
+            // (wallFriction), and +29 % while the limit took the walls' whole push.
             CHECK(std::fabs(slowed - expected) < std::max(0.1 * expected, 0.01));
         }
     }

@@ -1,7 +1,7 @@
 // keepOutOfWalls (kernels/walls.h) on a wall block of 5 x 3 x 5 lattice cells of spacing 1,
 // x and z in [0, 5], y in [-3, 0]: a centre inside a cell leaves through the nearest face that
 // no other cell covers and loses its velocity into the wall; others are left as they are.
-// And a solid's Coulomb friction against walls (wallFrictionOfSolid) on given pushes.
+// And a solid's Coulomb friction against walls (wallFriction) on given pushes.
 #include <catch2/catch.hpp>
 
 #include "kernels/walls.h"
@@ -74,13 +74,13 @@ TEST_CASE("a solid's Coulomb limit counts the walls' push that already resists t
     const Vec3 normal{0.0f, 10.0f, 0.0f}, v{1.0f, 0.0f, 0.0f};
     const float mu = 0.3f, dt = 1e-4f;
     // The push straight up: the whole limit, against the motion.
-    CHECK(wallFrictionOfSolid(normal, normal, v, mu, dt).x == Approx(-3.0f));
+    CHECK(wallFriction(normal, v, mu, dt, normal).x == Approx(-3.0f));
     // A push that already resists by 1 leaves 2 to add; one that drives leaves the limit whole.
-    CHECK(wallFrictionOfSolid(normal, normal + Vec3{-1.0f, 0.0f, 0.0f}, v, mu, dt).x == Approx(-2.0f));
-    CHECK(wallFrictionOfSolid(normal, normal + Vec3{1.0f, 0.0f, 0.0f}, v, mu, dt).x == Approx(-3.0f));
+    CHECK(wallFriction(normal, v, mu, dt, normal + Vec3{-1.0f, 0.0f, 0.0f}).x == Approx(-2.0f));
+    CHECK(wallFriction(normal, v, mu, dt, normal + Vec3{1.0f, 0.0f, 0.0f}).x == Approx(-3.0f));
     // A push that resists by more than the limit adds nothing; across the motion it does not count.
-    CHECK(wallFrictionOfSolid(normal, normal + Vec3{-4.0f, 0.0f, 0.0f}, v, mu, dt).x == 0.0f);
-    CHECK(wallFrictionOfSolid(normal, normal + Vec3{0.0f, 0.0f, 5.0f}, v, mu, dt).x == Approx(-3.0f));
+    CHECK(wallFriction(normal, v, mu, dt, normal + Vec3{-4.0f, 0.0f, 0.0f}).x == 0.0f);
+    CHECK(wallFriction(normal, v, mu, dt, normal + Vec3{0.0f, 0.0f, 5.0f}).x == Approx(-3.0f));
     // Never more than stops the particle in one step.
-    CHECK(wallFrictionOfSolid(normal, normal, Vec3{1e-4f, 0.0f, 0.0f}, mu, dt).x == Approx(-1.0f));
+    CHECK(wallFriction(normal, Vec3{1e-4f, 0.0f, 0.0f}, mu, dt, normal).x == Approx(-1.0f));
 }
