@@ -53,8 +53,8 @@ TEST_CASE("granular column a = 0.9 runs out as Lube et al. 2004 within 15 %", "[
     const Scene scene = test::loadConfig("sand_column_a0.9.json", {"simulation.particle_spacing=0.006",
                                                                     "materials.dry_sand.youngs_modulus=5e5"});
     const double R0 = 0.1, H0 = 0.09, a = H0 / R0;
-    // The front nearly stops by 0.3 s (run-out 1.0015 there, 1.0037 at 0.8 s): CI-sized there; the full
-    // run goes on to rest at 0.8 s.
+    // The front nearly stops by 0.3 s (run-out 1.0015 there, 1.0037 at 0.8 s): CI-sized there;
+    // the full run goes on to rest at 0.8 s.
     const CollapseResult c = runCollapse(scene, R0, test::ciOrFull(0.3, 0.8));
     const double law = 1.24 * a;
     MMSIM_MEASURED("run-out " << c.runOut << ", Lube et al. 1.24 a = " << law << ", lowest particle " << c.lowest << " m");
