@@ -232,8 +232,7 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// A solid's limit takes the push's component along the walls' geometric normal
 /// n = -sum_b V_b grad W_ib, and only where it presses: the push also has a tangential share,
 /// the walls standing in for the body's missing half of the pressure gradient (Adami et al.
-/// 2012), which is no normal load; where it resists the sliding it counts against the limit
-/// (wallFriction).
+/// 2012), which is no normal load; where it resists the sliding it counts against the limit.
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
