@@ -55,6 +55,9 @@ set_tests_properties(cli PROPERTIES LABELS io COST 70)
 # A single-node Slurm of its own (tests/slurm_test.sh); skipped (77) where Slurm cannot start.
 add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES LABELS io COST 170 SKIP_RETURN_CODE 77)
+# The same on a GPU node: the GPUs as gres, tasks on --gres=gpu:1 and the cuda backend.
+add_test(NAME slurm_gpu COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR} --gpu)
+set_tests_properties(slurm_gpu PROPERTIES LABELS gpu SKIP_RETURN_CODE 77)
 # Blender previews of two small caches (tests/preview_test.sh); skipped (77) without Blender.
 add_test(NAME preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preview_test.sh $<TARGET_FILE:mmsim> ${CMAKE_SOURCE_DIR})
 set_tests_properties(preview PROPERTIES LABELS io COST 60 SKIP_RETURN_CODE 77)
