@@ -76,6 +76,12 @@ MM_INLINE float artificialStressRate(const SolidMaterial& m, float closestWeight
     return m.waveSpeed * sqrtf(1.0f + m.artificialStress * closestWeight) * (2.0f * k.invH);
 }
 
+/// The artificial stress's weight on a pair with f^4 = (W(r) / W(dp))^4: Gray et al.'s f^4 on
+/// the SPH sums, f^4 - 1 where positive on the fit (addSolidStressForce says why).
+MM_INLINE float artificialStressWeight(float f4, bool quadraticFit) {
+    return quadraticFit ? fmaxf(f4 - 1.0f, 0.0f) : f4;
+}
+
 MM_INLINE void quadraticBasis(Vec3 d, float P[9]) {
     P[0] = d.x, P[1] = d.y, P[2] = d.z;
     P[3] = d.x * d.x, P[4] = d.y * d.y, P[5] = d.z * d.z;
@@ -151,9 +157,10 @@ constexpr float kWallContactSpacings = 1.25f;
 /// on its edge was pumped until its density exploded (README, Solids).
 constexpr float kWallContactRamp = 0.25f;
 
-/// The walls' weight in particle i's fit for its nearest wall particle at distance r: 0 beyond
-/// `reach`, 1 within reach - ramp, a smoothstep between.
-MM_INLINE float wallContactWeight(float r, float reach, float ramp) {
+/// The walls' weight in particle i's fit for its nearest wall particle at distance r, with
+/// particle spacing dp: 0 beyond the reach, 1 within reach - ramp, a smoothstep between.
+MM_INLINE float wallContactWeight(float r, float dp) {
+    const float reach = kWallContactSpacings * dp, ramp = kWallContactRamp * dp;
     const float t = fminf(1.0f, fmaxf(0.0f, (reach - r) / ramp));
     return t * t * (3.0f - 2.0f * t);
 }
@@ -181,8 +188,7 @@ struct SolidOperatorArgs {
     const float* solidFraction;  // eta of the phase field (26); null without phase change
     GridView grid;
     BoundaryView boundary;  // walls: members of the fit (see wallGhostVelocityOffset)
-    float contactDistance;  // a wall particle closer than this touches (kWallContactSpacings)
-    float contactRamp;      // the outer part of that reach, where it touches in part (kWallContactRamp)
+    float spacing;  // dp: the walls' contact reach is in spacings (wallContactWeight)
     KernelParams kernel;
     SolidOperatorRows* rows;  // out: B_i; null when no material uses the fit
     Mat3* gradient;           // out: (grad u)_ab = du_a / dx_b
@@ -236,7 +242,7 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
             nearestWall2 = r2 < nearestWall2 ? r2 : nearestWall2;
         });
     B.wallWeight = wallsInFit(vi, wallNormal, a.stress[i], a.pressure[i])
-                       ? wallContactWeight(sqrtf(nearestWall2), a.contactDistance, a.contactRamp)
+                       ? wallContactWeight(sqrtf(nearestWall2), a.spacing)
                        : 0.0f;
     if (B.wallWeight > 0.0f)
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
@@ -404,11 +410,11 @@ MM_INLINE void addSolidStressForce(int i, const SolidForceArgs& a) {
             f[k] = sum;
         }
         stressForce += (a.mass[j] / a.density[j] * W) * Vec3{f[0], f[1], f[2]};
-        const float q = W * a.spacingKernel, q4 = q * q * q * q;
-        if (q4 > 1.0f) {
+        const float q = W * a.spacingKernel, weight = artificialStressWeight(q * q * q * q, true);
+        if (weight > 0.0f) {
             const SymTensor R = Ri + a.artificial[j];
-            acc += (a.mass[j] * (q4 - 1.0f)) * mul(R, kernelGradW(a.kernel, xij, r));
-            if (q4 - 1.0f > closest && ddot(R, R) > 0.0f) closest = q4 - 1.0f;
+            acc += (a.mass[j] * weight) * mul(R, kernelGradW(a.kernel, xij, r));
+            if (weight > closest && ddot(R, R) > 0.0f) closest = weight;
         }
     });
     if (a.artificialRate) a.artificialRate[i] = artificialStressRate(m, closest, a.kernel);

@@ -46,7 +46,7 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
                         p.get<SymTensor>(field::stress), p.get<float>(field::pressure), p.find<float>(field::phase),
                         ctx.grid, ctx.boundary,
-                        kWallContactSpacings * spacing_, kWallContactRamp * spacing_, ctx.kernel,
+                        spacing_, ctx.kernel,
                         anyQuadraticFit_ ? rows_.data() : nullptr, p.get<Mat3>(field::solidVelocityGradient),
                         anyQuadraticFit_ ? waveRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
@@ -108,13 +108,12 @@ Module::StepBound SolidStressModule::maxTimeStep(const StepContext& ctx) const {
 }
 
 Module::StepBound SolidStressModule::smallestTimeStep(const KernelParams& kernel) const {
-    // Coincident, a pair weighs f = W(0) / W(dp), its largest: the fit weighs its artificial
-    // stress by f^4 - 1, the SPH sums by f^4 (artificialStressRate).
+    // Coincident, a pair weighs f = W(0) / W(dp), its largest.
     const float f = kernelW(kernel, 0.0f) / kernelW(kernel, spacing_), f4 = f * f * f * f;
     StepBound bound;
     for (const SolidMaterial& m : presentSolids_) {
         if (m.model == SolidModel::None || !(m.artificialStress > 0.0f)) continue;
-        const float dt = cfl_ / artificialStressRate(m, m.quadraticFit ? f4 - 1.0f : f4, kernel);
+        const float dt = cfl_ / artificialStressRate(m, artificialStressWeight(f4, m.quadraticFit), kernel);
         if (dt < bound.dt) bound = {dt, "artificial_stress"};
     }
     return bound;

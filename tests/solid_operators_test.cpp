@@ -82,7 +82,7 @@ Operators operatorsOf(const std::vector<Vec3>& points, Field velocityAt) {
     out.waveRate.resize(std::size_t(n));
     BoundaryView walls{};
     SolidOperatorArgs a{x, v, mass, density, material, &solid, stress.data(), pressure.data(), nullptr, grid.view(), walls,
-                        kWallContactSpacings * kSpacing, kWallContactRamp * kSpacing, makeKernelParams(H), out.rows.data(), out.gradient.data(), out.waveRate.data()};
+                        kSpacing, makeKernelParams(H), out.rows.data(), out.gradient.data(), out.waveRate.data()};
     for (int i = 0; i < n; ++i) computeSolidOperator(i, a);
     return out;
 }
