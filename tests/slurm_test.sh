@@ -91,11 +91,11 @@ ok "slurm up on $node, port $port"
 export MMSIM=$mmsim
 shopt -s nullglob
 scene=$src/configs/sand_column_a0.9.json
+resources=(--cpus-per-task=1)
 if [ $gpu -eq 1 ]; then
-  frames=16; coarse=(--set simulation.frames=$frames --set 'output.grids=[]'); resources=(--cpus-per-task=1 --gres=gpu:1)
+  frames=16; coarse=(--set simulation.frames=$frames --set 'output.grids=[]'); resources+=(--gres=gpu:1)
 else
   frames=4; coarse=(--set simulation.particle_spacing=0.008 --set simulation.frames=$frames --set 'output.grids=[]' --threads 1)
-  resources=(--cpus-per-task=1)
 fi
 last=$(printf %04d $frames)
 sbatch_wedges() {  # sbatch_wedges OUT [sbatch options] -- prints the array job's id
