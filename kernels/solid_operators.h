@@ -329,14 +329,19 @@ MM_INLINE void computeSolidOperator(int i, const SolidOperatorArgs& a) {
     a.waveRate[i] = a.solids[mi].waveSpeed * norm;
 }
 
-/// T_i = sigma_i B_i in place of B_i, for the total stress sigma = s - p I: what the force
-/// needs of each particle, computed once rather than per pair.
+/// T_i = sigma_i B_i in place of B_i, for the total stress sigma = s - p I plus the hourglass
+/// damping's stress (null without it): what the force needs of each particle, computed once
+/// rather than per pair.
 MM_INLINE void multiplyStressIntoRows(int i, SolidOperatorRows* rows, const SymTensor* stress, const float* pressure,
-                                      const uint32_t* material, const SolidMaterial* solids) {
+                                      const Mat3* hourglassStress, const uint32_t* material,
+                                      const SolidMaterial* solids) {
     if (!solids[material[i]].quadraticFit) return;
     const SymTensor s = stress[i];
     const float p = pressure[i];
-    const Mat3 sigma = toMat3(SymTensor{s.xx - p, s.yy - p, s.zz - p, s.xy, s.yz, s.xz});
+    Mat3 sigma = toMat3(SymTensor{s.xx - p, s.yy - p, s.zz - p, s.xy, s.yz, s.xz});
+    if (hourglassStress)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) sigma.m[r][c] += hourglassStress[i].m[r][c];
     const SolidOperatorRows B = rows[i];
     SolidOperatorRows T;
     T.wallWeight = B.wallWeight;
@@ -344,6 +349,69 @@ MM_INLINE void multiplyStressIntoRows(int i, SolidOperatorRows* rows, const SymT
         for (int c = 0; c < 9; ++c)
             T.r[r][c] = sigma.m[r][0] * B.r[0][c] + sigma.m[r][1] * B.r[1][c] + sigma.m[r][2] * B.r[2][c];
     rows[i] = T;
+}
+
+struct HourglassArgs {
+    const Vec3* position;
+    const Vec3* velocity;
+    const float* mass;
+    const float* density;
+    const uint32_t* material;
+    const SolidMaterial* solids;
+    const SolidOperatorRows* rows;  // B_i, for the walls' weight in each fit
+    const Mat3* gradient;           // (grad u)_i of computeSolidOperator
+    GridView grid;
+    KernelParams kernel;
+    Vec3* acceleration;  // in/out: the pairs' damping is added
+    Mat3* stress;        // out: the damping's share through the gradients, for multiplyStressIntoRows
+};
+
+/// Hourglass damping of the quadratic fit. No fit sees a zigzag of particles (pairs closing in,
+/// layers passing through each other): its gradient is the same with or without it, so no stress
+/// resists it. The part of a pair's relative velocity that the mean of their fitted gradients
+/// does not explain, along the pair,
+///   s_ij = (u_ji - (L_i + L_j) x_ji / 2) . n_ij,  n_ij = x_ji / r_ij,  x_ji = x_j - x_i,
+/// is damped by the dissipation D = 1/2 sum_pairs m_i c_ij s_ij^2, c_ij = nu V_ij w_ij with the
+/// Laplacian's pair weight w_ij (brookshawWeight), V_ij = 2 m_j / (rho_i + rho_j) and viscosity
+/// nu = xi c_P h (Ganzenmueller 2015's control, on velocities, for the updated Lagrangian form).
+/// The mean gradient reproduces every quadratic velocity field, so rigid motion, stretch and
+/// bending leave s_ij = 0. The force is -dD/du: the pair term a_i = sum_j c_ij s_ij n_ij,
+/// and through the gradients a stress -rho_i / 2 sum_j c_ij s_ij n_ij (x) x_ji that the fit's
+/// adjoint applies (addSolidStressForce), so that the damping only ever takes energy out; the
+/// pair term alone, with the gradients held, fed the modes at corners, where one neighbour moves
+/// the gradient most. Pairs with a wall in either fit are left out: the wall's mirror is in that
+/// gradient, not in the pair's relative velocity.
+MM_INLINE void addHourglassDamping(int i, const HourglassArgs& a) {
+    const uint32_t mi = a.material[i];
+    const SolidMaterial& m = a.solids[mi];
+    Mat3 H = zeroMat3();
+    const float nu = m.hourglassControl * m.waveSpeed * (0.5f * a.kernel.H) * (1.0f - a.rows[i].wallWeight);
+    if (m.model == SolidModel::None || !m.quadraticFit || !(nu > 0.0f)) {
+        a.stress[i] = H;
+        return;
+    }
+    const Vec3 xi = a.position[i], ui = a.velocity[i];
+    const Mat3 Li = a.gradient[i];
+    Vec3 acc{0.0f, 0.0f, 0.0f};
+    forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || a.material[j] != mi) return;
+        const float c = nu * (1.0f - a.rows[j].wallWeight) * 2.0f * a.mass[j] / (a.density[i] + a.density[j]) *
+                        brookshawWeight(a.kernel, xij, r2);
+        if (!(c > 0.0f)) return;
+        const Vec3 xji = -xij;
+        const Mat3& Lj = a.gradient[j];
+        const float x[3] = {xji.x, xji.y, xji.z};
+        float e[3];
+        for (int r = 0; r < 3; ++r)
+            e[r] = -0.5f * ((Li.m[r][0] + Lj.m[r][0]) * x[0] + (Li.m[r][1] + Lj.m[r][1]) * x[1] +
+                            (Li.m[r][2] + Lj.m[r][2]) * x[2]);
+        const Vec3 n = (1.0f / sqrtf(r2)) * xji;
+        const float cs = c * dot(a.velocity[j] - ui + Vec3{e[0], e[1], e[2]}, n);
+        acc += cs * n;
+        addOuter(H, n, xji, -0.5f * a.density[i] * cs);
+    });
+    a.acceleration[i] += acc;
+    a.stress[i] = H;
 }
 
 struct SolidForceArgs {

@@ -16,7 +16,12 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
                                    [](const SolidMaterial& m) { return m.model != SolidModel::None && m.quadraticFit; })),
       anyArtificialStress_(std::any_of(solids.begin(), solids.end(),
                                        [](const SolidMaterial& m) { return m.model != SolidModel::None && m.artificialStress > 0.0f; })),
+      anyHourglassControl_(std::any_of(solids.begin(), solids.end(),
+                                       [](const SolidMaterial& m) {
+                                           return m.model != SolidModel::None && m.quadraticFit && m.hourglassControl > 0.0f;
+                                       })),
       rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0), artificialRate_(backend, 0),
+      hourglassStress_(backend, 0),
       spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
     std::vector<bool> present(solids.size(), false);
@@ -27,7 +32,7 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
 
 std::size_t SolidStressModule::scratchBytesPerParticle() const {
     return sizeof(SymTensor) + (anyQuadraticFit_ ? sizeof(SolidOperatorRows) + sizeof(float) : 0) +
-           (anyArtificialStress_ ? sizeof(float) : 0);
+           (anyArtificialStress_ ? sizeof(float) : 0) + (anyHourglassControl_ ? sizeof(Mat3) : 0);
 }
 
 void SolidStressModule::computeKinematics(StepContext& ctx) {
@@ -41,6 +46,7 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
             waveRate_.resize(capacity);
         }
         if (anyArtificialStress_) artificialRate_.resize(capacity);
+        if (anyHourglassControl_) hourglassStress_.resize(capacity);
     }
     SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
@@ -81,9 +87,16 @@ void SolidStressModule::addForces(StepContext& ctx) {
     const float* pressure = p.get<float>(field::pressure);
     const uint32_t* material = p.get<uint32_t>(field::material);
     const SolidMaterial* solids = solids_.data();
+    Mat3* hourglassStress = anyHourglassControl_ ? hourglassStress_.data() : nullptr;
+    if (anyHourglassControl_) {
+        HourglassArgs h{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
+                        p.get<float>(field::density), material, solids, rows, p.get<Mat3>(field::solidVelocityGradient),
+                        ctx.grid, ctx.kernel, p.get<Vec3>(field::acceleration), hourglassStress};
+        parallelFor(ctx.backend, "solid_hourglass_damping", n, MM_DEVICE_LAMBDA(int i) { addHourglassDamping(i, h); });
+    }
     if (anyQuadraticFit_)
         parallelFor(ctx.backend, "solid_stress_rows", n, MM_DEVICE_LAMBDA(int i) {
-            multiplyStressIntoRows(i, rows, stress, pressure, material, solids);
+            multiplyStressIntoRows(i, rows, stress, pressure, hourglassStress, material, solids);
         });
     SolidForceArgs f{p.get<Vec3>(field::position), p.get<float>(field::mass), p.get<float>(field::density),
                      material, solids, rows, stress, artificial_.data(), p.find<float>(field::phase), ctx.grid, ctx.boundary,
@@ -158,6 +171,10 @@ ModuleSpec solidStressModuleSpec() {
         numberKey("artificial_stress", "", 0.3, Range::closed(0.0, 1.0),
                   "epsilon of Monaghan's artificial stress against the tensile instability (Gray et al. 2001)"),
         operators,
+        forKinds(numberKey("hourglass_control", "", 0.3, Range::closed(0.0, 1.0),
+                           "xi of the quadratic fit's hourglass damping: the part of a pair's relative velocity "
+                           "that the fitted gradients do not explain is damped at viscosity xi c_P h"),
+                 {"elastic", "plastic"}),
         // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
         forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),
         forKinds(requiredNumberKey("cohesion", "Pa", Range::positive(),

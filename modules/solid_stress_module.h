@@ -38,11 +38,13 @@ private:
     std::vector<SolidMaterial> presentSolids_;  // those some particle has, for smallestTimeStep
     bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
     bool anyArtificialStress_;  // artificialRate_ exists only with it
+    bool anyHourglassControl_;  // hourglassStress_ exists only with it
     // Per particle, this step only:
     DeviceArray<SolidOperatorRows> rows_;  // B_i of the fit; sigma_i B_i once the forces begin
     DeviceArray<SymTensor> artificial_;
     DeviceArray<float> waveRate_;
     DeviceArray<float> artificialRate_;  // artificialStressRate (1/s)
+    DeviceArray<Mat3> hourglassStress_;  // the hourglass damping's stress (addHourglassDamping)
     float spacing_;
     float cfl_;
 };

@@ -13,6 +13,7 @@ add_executable(mmsim_tests
   cantilever_test.cpp
   rotating_cube_test.cpp
   solid_wall_contact_test.cpp
+  hourglass_control_test.cpp
   walls_test.cpp
   column_collapse_test.cpp
   vdb_cache_test.cpp

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -40,7 +41,9 @@ std::ostream& operator<<(std::ostream& out, const CubeState& s) {
                << " Pa";
 }
 
-SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, double cfl = 0.4) {
+/// `hourglassControl`: the material's hourglass_control, or its default where none is given.
+SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, double cfl = 0.4,
+                    std::optional<double> hourglassControl = std::nullopt) {
     const auto start = std::chrono::steady_clock::now();
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "rotating_cube",
@@ -51,6 +54,7 @@ SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, dou
     j["sources"][0]["angular_velocity"] = {0.0, 0.0, omega};
     j["simulation"]["particle_spacing"] = dx;
     j["simulation"]["cfl"] = cfl;
+    if (hourglassControl) j["materials"]["cube"]["hourglass_control"] = *hourglassControl;
     SimulationSetup setup = buildSetup(parseScene(j), Backend::Cpu);
     for (SolidMaterial& s : setup.solids) s.jaumann = jaumann ? 1 : 0;
     Simulation sim(setup);
@@ -128,7 +132,10 @@ TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Ja
     // rho omega^2 a^2 = 1000 * (4 pi)^2 * 0.05^2 = 395 Pa, strain about 4 % (E = 10 kPa).
     const double omega = 4.0 * 3.14159265358979;
     const int turns = test::ciOrFull(3, 6);
-    const SpinRecord with = spinCube(true, omega, turns), without = spinCube(false, omega, turns);
+    // Both without the fit's hourglass damping, which also damps the stress that the missing
+    // rotation term leaves (to 0.9 times its value after the first turn, from 3.1 times, CI-sized).
+    const SpinRecord with = spinCube(true, omega, turns, 0.01, 0.4, 0.0),
+                     without = spinCube(false, omega, turns, 0.01, 0.4, 0.0);
     MMSIM_MEASURED("after " << turns << " turns, with Jaumann: " << with.atEnd << " (" << with.afterFirstTurn.meanJ2
                             << " Pa after the first); without: " << without.atEnd << " ("
                             << without.afterFirstTurn.meanJ2 << " Pa after the first)");

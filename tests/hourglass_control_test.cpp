@@ -1,0 +1,245 @@
+// The quadratic fit's hourglass damping (addHourglassDamping, kernels/solid_operators.h).
+//  - On a lattice block with its faces, edges and corners: it leaves every linear velocity
+//    field (rigid spin and a stretch) alone, and a quadratic one (bending) inside the block;
+//    on random velocities it conserves momentum and only ever takes energy out, its pair term
+//    and its stress through the fit's adjoint together.
+//  - An elastic cube of 5 cm at 4 mm landing flat at 1.63 m/s (the jelly's impact speed):
+//    without the damping its particles pair up within 33 ms of the impact; with it none comes
+//    within 0.75 spacings of another, and it keeps its bounce.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kernels/solid_operators.h"
+#include "tests/neighbour_probe.h"
+#include "tests/validation_support.h"
+
+using namespace mmsim;
+
+namespace {
+
+constexpr float kSpacing = 0.01f;
+constexpr float kH = 2.6f * kSpacing;  // the kernel's reach
+constexpr float kMass = 1000.0f * kSpacing * kSpacing * kSpacing;
+
+struct Damped {
+    std::vector<Vec3> position, velocity, pairTerm, total;  // the damping's accelerations
+    std::vector<Mat3> gradient;                              // the fit's
+};
+
+constexpr float kXi = 0.3f, kWaveSpeed = 1.0f;
+
+/// The damping of an elastic block of n^3 particles (xi = 0.3, wave speed 1 m/s, no stress) for
+/// the velocities velocityAt(x): its pair term alone, and with its stress through the adjoint.
+template <typename Field>
+Damped dampingOf(int n, Field velocityAt) {
+    std::vector<Vec3> points;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) points.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+    const int count = int(points.size());
+    ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
+    NeighbourGrid grid(Backend::Cpu, Vec3{-0.1f, -0.1f, -0.1f}, Vec3{0.2f, 0.2f, 0.2f}, kH);
+    grid.sortAndBuild(store);
+    Damped out;
+    Vec3* x = store.get<Vec3>(field::position);
+    Vec3* v = store.get<Vec3>(field::velocity);
+    float* mass = store.get<float>(field::mass);
+    float* density = store.get<float>(field::density);
+    uint32_t* material = store.get<uint32_t>(field::material);
+    for (int i = 0; i < count; ++i) {
+        v[i] = velocityAt(x[i]);
+        mass[i] = kMass;
+        density[i] = 1000.0f;
+        material[i] = 0;
+    }
+    SolidMaterial solid{};
+    solid.model = SolidModel::Elastic;
+    solid.quadraticFit = 1;
+    solid.waveSpeed = kWaveSpeed;
+    solid.hourglassControl = kXi;
+    const std::size_t size = std::size_t(count);
+    std::vector<SymTensor> stress(size, SymTensor{}), artificial(size, SymTensor{});
+    std::vector<float> pressure(size, 0.0f), waveRate(size);
+    std::vector<Mat3> gradient(size), hourglassStress(size);
+    std::vector<SolidOperatorRows> rows(size);
+    std::vector<Vec3> acceleration(size, Vec3{0.0f, 0.0f, 0.0f});
+    const KernelParams kernel = makeKernelParams(kH);
+    SolidOperatorArgs g{x, v, mass, density, material, &solid, stress.data(), pressure.data(), nullptr, grid.view(),
+                        BoundaryView{}, kSpacing, kernel, rows.data(), gradient.data(), waveRate.data()};
+    for (int i = 0; i < count; ++i) computeSolidOperator(i, g);
+    HourglassArgs h{x, v, mass, density, material, &solid, rows.data(), gradient.data(), grid.view(), kernel,
+                    acceleration.data(), hourglassStress.data()};
+    for (int i = 0; i < count; ++i) addHourglassDamping(i, h);
+    out.pairTerm = acceleration;
+    for (int i = 0; i < count; ++i)
+        multiplyStressIntoRows(i, rows.data(), stress.data(), pressure.data(), hourglassStress.data(), material, &solid);
+    SolidForceArgs f{x, mass, density, material, &solid, rows.data(), stress.data(), artificial.data(), nullptr,
+                     grid.view(), BoundaryView{}, kernel, 1.0f / kernelW(kernel, kSpacing), v, 0.0f,
+                     acceleration.data(), nullptr};
+    for (int i = 0; i < count; ++i) addSolidStressForce(i, f);
+    out.total = acceleration;
+    out.position.assign(x, x + count);
+    out.velocity.assign(v, v + count);
+    out.gradient = gradient;
+    return out;
+}
+
+double largest(const std::vector<Vec3>& a) {
+    double m = 0.0;
+    for (const Vec3& q : a) m = std::max(m, double(length(q)));
+    return m;
+}
+
+/// sum_i m_i u_i . a_i: the rate at which accelerations a do work on the particles.
+double power(const Damped& d, const std::vector<Vec3>& a) {
+    double p = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) p += double(kMass) * double(dot(d.velocity[i], a[i]));
+    return p;
+}
+
+/// The damping's dissipation function D = 1/2 sum_pairs m_i c_ij s_ij^2, summed here pair by
+/// pair from its definition (kernels/solid_operators.h), at rest density; each pair is met twice.
+double dissipation(const Damped& d) {
+    const KernelParams kernel = makeKernelParams(kH);
+    const double nu = kXi * kWaveSpeed * 0.5 * kH;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < d.position.size(); ++i)
+        for (std::size_t j = 0; j < d.position.size(); ++j) {
+            const Vec3 xji = d.position[j] - d.position[i];
+            const float r2 = dot(xji, xji);
+            if (j == i || !(r2 < kH * kH)) continue;
+            Vec3 e = d.velocity[j] - d.velocity[i];
+            const float x[3] = {xji.x, xji.y, xji.z};
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c) {
+                    const float predicted = 0.5f * (d.gradient[i].m[r][c] + d.gradient[j].m[r][c]) * x[c];
+                    (r == 0 ? e.x : r == 1 ? e.y : e.z) -= predicted;
+                }
+            const double s = dot(e, xji) / std::sqrt(double(r2));
+            sum += double(kMass) * nu * (double(kMass) / 1000.0) * brookshawWeight(kernel, -1.0f * xji, r2) * s * s;
+        }
+    return 0.25 * sum;
+}
+
+}  // namespace
+
+TEST_CASE("the hourglass damping leaves linear and quadratic velocity fields alone", "[unit][solid]") {
+    // The scale: the same damping on a zigzag of the same speed, u = +-1 cm/s by parity.
+    const Damped zigzag = dampingOf(6, [](Vec3 x) {
+        const int parity = int(std::lround(x.x / kSpacing + x.y / kSpacing + x.z / kSpacing)) % 2;
+        return Vec3{0.0f, parity ? 0.01f : -0.01f, 0.0f};
+    });
+    const double scale = largest(zigzag.total);
+    REQUIRE(scale > 0.0);
+    // Rigid spin about an axis through the block, with a uniform stretch: every fit is exact
+    // for it, the capped corners' too, so no pair has anything to damp.
+    const Damped linear = dampingOf(6, [](Vec3 x) {
+        const Vec3 r = x - Vec3{0.025f, 0.025f, 0.025f};
+        return Vec3{-0.4f * r.y + 0.1f * r.x, 0.4f * r.x, 0.2f * r.z};
+    });
+    MMSIM_MEASURED("largest damping: zigzag " << scale << " m/s^2, linear field " << largest(linear.total));
+    CHECK(largest(linear.total) < 1e-4 * scale);
+    // Bending: u_y = k x^2. The mean of two exact gradients reproduces a quadratic field, so
+    // the particles whose fits and whose neighbours' fits are all full (two spacings in from
+    // every face) are left alone; nearer the faces the fits blend in their linear rows.
+    const Damped bent = dampingOf(8, [](Vec3 x) { return Vec3{0.0f, 4.0f * x.x * x.x, 0.0f}; });
+    double inner = 0.0;
+    for (std::size_t i = 0; i < bent.position.size(); ++i) {
+        const Vec3 p = (1.0f / kSpacing) * bent.position[i];
+        if (std::min({p.x, p.y, p.z}) > 2.5f && std::max({p.x, p.y, p.z}) < 4.5f)
+            inner = std::max(inner, double(length(bent.total[i])));
+    }
+    CHECK(inner < 1e-3 * scale);
+}
+
+TEST_CASE("the hourglass damping conserves momentum and only takes energy out", "[unit][solid]") {
+    // Its force is -dD/du: the work it does is -2 D, the dissipation summed pair by pair. The
+    // pair term alone, with the fit's gradients held, does not do that work; its stress through
+    // the fit's adjoint makes up the difference.
+    std::mt19937 random(7);
+    std::uniform_real_distribution<float> speed(-0.01f, 0.01f);
+    for (int trial = 0; trial < 5; ++trial) {
+        std::vector<Vec3> field(216);
+        for (Vec3& u : field) u = Vec3{speed(random), speed(random), speed(random)};
+        int next = 0;
+        const Damped d = dampingOf(6, [&](Vec3) { return field[std::size_t(next++)]; });
+        Vec3 momentum{0.0f, 0.0f, 0.0f};
+        for (const Vec3& a : d.total) momentum += kMass * a;
+        const double total = power(d, d.total), pairOnly = power(d, d.pairTerm), expected = -2.0 * dissipation(d);
+        INFO("trial " << trial << ": power " << total << " W (pair term alone " << pairOnly << "), -2 D " << expected);
+        CHECK(expected < 0.0);
+        CHECK(std::fabs(total / expected - 1.0) < 1e-3);
+        CHECK(std::fabs(pairOnly / expected - 1.0) > 1e-2);
+        CHECK(length(momentum) < 1e-4 * kMass * largest(d.total));
+    }
+}
+
+namespace {
+struct Landing {
+    std::string stopped;  // why the run stopped before its end; empty if it did not
+    double paired;   // share of particles with a neighbour closer than 0.75 spacings
+    double closest;  // the closest pair, in spacings
+    double energy;   // J, kinetic + gravitational + elastic at the end
+    long steps;
+};
+
+/// configs/jelly.json's elastic jelly as a 5 cm cube at 4 mm (2,028 particles), its face 15 mm
+/// above the floor at 1.63 m/s, the speed of its 0.15 m drop; 50 ms, the impact at 9 ms.
+Landing flatLanding(const std::vector<std::string>& settings) {
+    std::vector<std::string> overrides = {
+        R"(sources=[{"shape": "box", "min": [0.05, 0.015, 0.05], "max": [0.1, 0.065, 0.1], "material": "elastic_jelly",
+                     "velocity": [0, -1.63, 0]}])",
+        "materials.elastic_jelly.stress_operators=quadratic_fit"};
+    overrides.insert(overrides.end(), settings.begin(), settings.end());
+    Simulation sim(buildSetup(test::loadConfig("jelly.json", overrides), test::backend()));
+    sim.initialize();
+    Landing r{"", 0.0, 1e30, 0.0, 0};
+    try {
+        sim.advanceTo(0.05);
+    } catch (const std::exception& e) {
+        r.stopped = e.what();
+        return r;
+    }
+    r.energy = sim.energy().total();
+    r.steps = sim.stats().steps;
+    const std::vector<Vec3> x = test::positionsOf(sim);
+    const double dp = 0.004;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        double nearest = 1e30;
+        for (std::size_t j = 0; j < x.size(); ++j)
+            if (j != i) nearest = std::min(nearest, double(length(x[i] - x[j])));
+        r.closest = std::min(r.closest, nearest / dp);
+        if (nearest < 0.75 * dp) r.paired += 1.0 / double(x.size());
+    }
+    return r;
+}
+}  // namespace
+
+TEST_CASE("an elastic cube landing flat on the fit keeps its particles apart with the hourglass damping",
+          "[validation][solid]") {
+    // 2026-12-21, CPU: without the damping the particles pair up after the impact (18.8 % within
+    // 0.75 spacings, 4.7 % within 0.5, over a floor of 0.1 m) until, over the scene's floor, the
+    // density explodes at the cube's centre at 32 ms; on `sph` 4.4 % (the closest 0.56
+    // spacings); with the damping none, the closest 0.89. About 40 s on 2 threads.
+    const Landing damped = flatLanding({}), undamped = flatLanding({"materials.elastic_jelly.hourglass_control=0"}),
+                  sph = flatLanding({"materials.elastic_jelly.stress_operators=sph"});
+    MMSIM_MEASURED("at 50 ms: damped " << 100.0 * damped.paired << " % within 0.75 spacings (closest " << damped.closest
+                                      << "), " << damped.energy << " J, " << damped.steps << " steps; sph "
+                                      << 100.0 * sph.paired << " % (" << sph.closest << "), " << sph.energy << " J, "
+                                      << sph.steps << " steps; undamped "
+                                      << (undamped.stopped.empty() ? std::to_string(100.0 * undamped.paired) + " %"
+                                                                   : "stopped: " + undamped.stopped));
+    REQUIRE(damped.stopped.empty());
+    REQUIRE(sph.stopped.empty());
+    CHECK((!undamped.stopped.empty() || undamped.paired > 0.05));
+    CHECK(damped.paired == 0.0);
+    CHECK(damped.closest > 0.75);
+    // It keeps the bounce: its energy within 5 % of `sph`'s (1.6 % measured over the small
+    // floor), at no more than 1.5 times its steps.
+    CHECK(std::fabs(damped.energy / sph.energy - 1.0) < 0.05);
+    CHECK(damped.steps <= 1.5 * sph.steps);
+}
