@@ -377,10 +377,10 @@ struct HourglassArgs {
 /// The mean gradient reproduces every quadratic velocity field, so rigid motion, stretch and
 /// bending leave s_ij = 0. The force is -dD/du: the pair term a_i = sum_j c_ij s_ij n_ij,
 /// and through the gradients a stress -rho_i / 2 sum_j c_ij s_ij n_ij (x) x_ji that the fit's
-/// adjoint applies (addSolidStressForce), so that the damping only ever takes energy out; the
-/// pair term alone, with the gradients held, fed the modes at corners, where one neighbour moves
-/// the gradient most. Pairs with a wall in either fit are left out: the wall's mirror is in that
-/// gradient, not in the pair's relative velocity.
+/// adjoint applies (addSolidStressForce), so that the damping only ever takes energy out (the
+/// pair term alone, with the gradients held, derives from no dissipation). Pairs with a wall in
+/// either fit are left out: the wall's mirror is in that gradient, not in the pair's relative
+/// velocity.
 MM_INLINE void addHourglassDamping(int i, const HourglassArgs& a) {
     const uint32_t mi = a.material[i];
     const SolidMaterial& m = a.solids[mi];
@@ -401,12 +401,12 @@ MM_INLINE void addHourglassDamping(int i, const HourglassArgs& a) {
         const Vec3 xji = -xij;
         const Mat3& Lj = a.gradient[j];
         const float x[3] = {xji.x, xji.y, xji.z};
-        float e[3];
+        float predicted[3];  // (L_i + L_j) x_ji / 2
         for (int r = 0; r < 3; ++r)
-            e[r] = -0.5f * ((Li.m[r][0] + Lj.m[r][0]) * x[0] + (Li.m[r][1] + Lj.m[r][1]) * x[1] +
-                            (Li.m[r][2] + Lj.m[r][2]) * x[2]);
+            predicted[r] = 0.5f * ((Li.m[r][0] + Lj.m[r][0]) * x[0] + (Li.m[r][1] + Lj.m[r][1]) * x[1] +
+                                   (Li.m[r][2] + Lj.m[r][2]) * x[2]);
         const Vec3 n = (1.0f / sqrtf(r2)) * xji;
-        const float cs = c * dot(a.velocity[j] - ui + Vec3{e[0], e[1], e[2]}, n);
+        const float cs = c * dot(a.velocity[j] - ui - Vec3{predicted[0], predicted[1], predicted[2]}, n);
         acc += cs * n;
         addOuter(H, n, xji, -0.5f * a.density[i] * cs);
     });
