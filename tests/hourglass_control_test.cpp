@@ -4,8 +4,8 @@
 //    on random velocities it conserves momentum and only ever takes energy out, its pair term
 //    and its stress through the fit's adjoint together.
 //  - An elastic cube of 5 cm at 4 mm landing flat at 1.63 m/s (the jelly's impact speed):
-//    without the damping its particles pair up within 33 ms of the impact; with it none comes
-//    within 0.75 spacings of another, and it keeps its bounce.
+//    without the damping its particles pair up until its density explodes, 23 ms after the
+//    impact; with it none comes within 0.75 spacings of another, and it keeps its bounce.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
