@@ -399,14 +399,9 @@ MM_INLINE void addHourglassDamping(int i, const HourglassArgs& a) {
                         brookshawWeight(a.kernel, xij, r2);
         if (!(c > 0.0f)) return;
         const Vec3 xji = -xij;
-        const Mat3& Lj = a.gradient[j];
-        const float x[3] = {xji.x, xji.y, xji.z};
-        float predicted[3];  // (L_i + L_j) x_ji / 2
-        for (int r = 0; r < 3; ++r)
-            predicted[r] = 0.5f * ((Li.m[r][0] + Lj.m[r][0]) * x[0] + (Li.m[r][1] + Lj.m[r][1]) * x[1] +
-                                   (Li.m[r][2] + Lj.m[r][2]) * x[2]);
+        const Vec3 predicted = 0.5f * (mul(Li, xji) + mul(a.gradient[j], xji));  // (L_i + L_j) x_ji / 2
         const Vec3 n = (1.0f / sqrtf(r2)) * xji;
-        const float cs = c * dot(a.velocity[j] - ui - Vec3{predicted[0], predicted[1], predicted[2]}, n);
+        const float cs = c * dot(a.velocity[j] - ui - predicted, n);
         acc += cs * n;
         addOuter(H, n, xji, -0.5f * a.density[i] * cs);
     });

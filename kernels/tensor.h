@@ -103,6 +103,12 @@ MM_INLINE Vec3 mul(const SymTensor& t, Vec3 v) {
                 t.xz * v.x + t.yz * v.y + t.zz * v.z};
 }
 
+/// A . v.
+MM_INLINE Vec3 mul(const Mat3& A, Vec3 v) {
+    return Vec3{A.m[0][0] * v.x + A.m[0][1] * v.y + A.m[0][2] * v.z, A.m[1][0] * v.x + A.m[1][1] * v.y + A.m[1][2] * v.z,
+                A.m[2][0] * v.x + A.m[2][1] * v.y + A.m[2][2] * v.z};
+}
+
 /// w . s - s . w for an antisymmetric spin w and symmetric s: the rotation term of the Jaumann
 /// rate. The result is symmetric ((w s - s w)^T = s^T w^T - w^T s^T = -s w + w s).
 MM_INLINE SymTensor spinCommutator(const Mat3& w, const SymTensor& s) {

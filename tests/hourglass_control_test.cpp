@@ -112,13 +112,7 @@ double dissipation(const Damped& d) {
             const Vec3 xji = d.position[j] - d.position[i];
             const float r2 = dot(xji, xji);
             if (j == i || !(r2 < kH * kH)) continue;
-            Vec3 e = d.velocity[j] - d.velocity[i];
-            const float x[3] = {xji.x, xji.y, xji.z};
-            for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 3; ++c) {
-                    const float predicted = 0.5f * (d.gradient[i].m[r][c] + d.gradient[j].m[r][c]) * x[c];
-                    (r == 0 ? e.x : r == 1 ? e.y : e.z) -= predicted;
-                }
+            const Vec3 e = d.velocity[j] - d.velocity[i] - 0.5f * (mul(d.gradient[i], xji) + mul(d.gradient[j], xji));
             const double s = dot(e, xji) / std::sqrt(double(r2));
             sum += double(kMass) * nu * (double(kMass) / 1000.0) * brookshawWeight(kernel, -1.0f * xji, r2) * s * s;
         }
