@@ -33,6 +33,7 @@ struct SolidMaterial {
     int quadraticFit;      // 1: the quadratic fit of kernels/solid_operators.h (stress_operators
                            // "quadratic_fit"); 0: the SPH sums of kernels/sph_stress_operators.h
     float hourglassControl;  // xi of the fit's hourglass damping (solid_operators.h); 0 turns it off
+    float hourglassStiffness;  // alpha of the fit's hourglass stiffness, in G (solid_operators.h); 0 turns it off
 };
 
 /// Lame's shear modulus and the bulk modulus from Young's modulus E and Poisson's ratio nu (7).

@@ -360,53 +360,94 @@ struct HourglassArgs {
     const SolidMaterial* solids;
     const SolidOperatorRows* rows;  // B_i, for the walls' weight in each fit
     const Mat3* gradient;           // (grad u)_i of computeSolidOperator
+    const Vec3* referencePosition;  // X_i, the rest state; null without the stiffness
+    const Mat3* deformation;        // F_i (advanceDeformationGradient); null without the stiffness
     GridView grid;
     KernelParams kernel;
-    Vec3* acceleration;  // in/out: the pairs' damping is added
+    Vec3* acceleration;  // in/out: the pairs' damping and stiffness are added
     Mat3* stress;        // out: the damping's share through the gradients, for multiplyStressIntoRows
+    float* waveRate;     // in/out: the stiffness's springs raise the fastest frequency (computeSolidOperator)
 };
 
-/// Hourglass damping of the quadratic fit. No fit sees a zigzag of particles (pairs closing in,
+/// Hourglass control of the quadratic fit. No fit sees a zigzag of particles (pairs closing in,
 /// layers passing through each other): its gradient is the same with or without it, so no stress
-/// resists it. The part of a pair's relative velocity that the mean of their fitted gradients
-/// does not explain, along the pair,
+/// resists it. Two pair terms act on it (Ganzenmueller 2015's control), each zero for every
+/// quadratic field, so that rigid motion, stretch and bending are left alone.
+///
+/// Damping, on velocities. The part of a pair's relative velocity that the mean of their fitted
+/// gradients does not explain, along the pair,
 ///   s_ij = (u_ji - (L_i + L_j) x_ji / 2) . n_ij,  n_ij = x_ji / r_ij,  x_ji = x_j - x_i,
 /// is damped by the dissipation D = 1/2 sum_pairs m_i c_ij s_ij^2, c_ij = nu V_ij w_ij with the
 /// Laplacian's pair weight w_ij (brookshawWeight), V_ij = 2 m_j / (rho_i + rho_j) and viscosity
-/// nu = xi c_P h (Ganzenmueller 2015's control, on velocities, for the updated Lagrangian form).
-/// The mean gradient reproduces every quadratic velocity field, so rigid motion, stretch and
-/// bending leave s_ij = 0. The force is -dD/du: the pair term a_i = sum_j c_ij s_ij n_ij,
-/// and through the gradients a stress -rho_i / 2 sum_j c_ij s_ij n_ij (x) x_ji that the fit's
-/// adjoint applies (addSolidStressForce), so that the damping only ever takes energy out (the
-/// pair term alone, with the gradients held, derives from no dissipation). Pairs with a wall in
-/// either fit are left out: the wall's mirror is in that gradient, not in the pair's relative
-/// velocity.
-MM_INLINE void addHourglassDamping(int i, const HourglassArgs& a) {
+/// nu = xi c_P h. The force is -dD/du: the pair term a_i = sum_j c_ij s_ij n_ij, and through the
+/// gradients a stress -rho_i / 2 sum_j c_ij s_ij n_ij (x) x_ji that the fit's adjoint applies
+/// (addSolidStressForce), so that the damping only ever takes energy out (the pair term alone,
+/// with the gradients held, derives from no dissipation). Pairs with a wall in either fit are
+/// left out: the wall's mirror is in that gradient, not in the pair's relative velocity.
+///
+/// Stiffness, on positions. The damping stops a zigzag growing fast, not one that creeps in at
+/// rest, where the velocities are near zero. The part of a pair's offset that the mean of their
+/// deformation gradients does not explain, e_ij = (x_ji - (F_i + F_j) X_ji / 2) . n_ij, with X the
+/// rest state, is the time integral of s_ij, and is held by a spring of stiffness
+/// k_ij = alpha G (2 / (rho_i + rho_j))^2 m_j w(X_ij): a_i = sum_j k_ij e_ij n_ij, a central
+/// pair force (momentum and angular momentum exact) that is -dE/dx of E = 1/2 sum m_i k_ij e_ij^2
+/// to first order in e. Weighed in the rest state, a pair that was not neighbours there (a
+/// fold, a tear closing) takes no spring. Its springs raise a particle's fastest frequency to at
+/// most sqrt(omega^2 + 2 sum_j k_ij) (Gershgorin), which the time step takes.
+MM_INLINE void addHourglassControl(int i, const HourglassArgs& a) {
     const uint32_t mi = a.material[i];
     const SolidMaterial& m = a.solids[mi];
     Mat3 H = zeroMat3();
-    const float nu = m.hourglassControl * m.waveSpeed * (0.5f * a.kernel.H) * (1.0f - a.rows[i].wallWeight);
-    if (m.model == SolidModel::None || !m.quadraticFit || !(nu > 0.0f)) {
+    if (m.model == SolidModel::None || !m.quadraticFit) {
         a.stress[i] = H;
         return;
     }
+    const float nu = m.hourglassControl * m.waveSpeed * (0.5f * a.kernel.H) * (1.0f - a.rows[i].wallWeight);
+    const bool stiff = a.referencePosition && m.hourglassStiffness > 0.0f;
+    const float stiffness = stiff ? m.hourglassStiffness * m.shearModulus : 0.0f;
+    const float H2 = a.kernel.H * a.kernel.H;
     const Vec3 xi = a.position[i], ui = a.velocity[i];
     const Mat3 Li = a.gradient[i];
     Vec3 acc{0.0f, 0.0f, 0.0f};
-    forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+    float springs = 0.0f;  // sum_j k_ij
+    forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f || a.material[j] != mi) return;
-        const float c = nu * (1.0f - a.rows[j].wallWeight) * 2.0f * a.mass[j] / (a.density[i] + a.density[j]) *
-                        brookshawWeight(a.kernel, xij, r2);
-        if (!(c > 0.0f)) return;
         const Vec3 xji = -xij;
-        const Vec3 predicted = 0.5f * (mul(Li, xji) + mul(a.gradient[j], xji));  // (L_i + L_j) x_ji / 2
         const Vec3 n = (1.0f / sqrtf(r2)) * xji;
-        const float cs = c * dot(a.velocity[j] - ui - predicted, n);
-        acc += cs * n;
-        addOuter(H, n, xji, -0.5f * a.density[i] * cs);
+        const float pairDensity = 2.0f / (a.density[i] + a.density[j]);
+        const float c = nu * (1.0f - a.rows[j].wallWeight) * a.mass[j] * pairDensity * brookshawWeight(a.kernel, xij, r2);
+        if (c > 0.0f) {
+            const Vec3 predicted = 0.5f * (mul(Li, xji) + mul(a.gradient[j], xji));  // (L_i + L_j) x_ji / 2
+            const float cs = c * dot(a.velocity[j] - ui - predicted, n);
+            acc += cs * n;
+            addOuter(H, n, xji, -0.5f * a.density[i] * cs);
+        }
+        if (!stiff) return;
+        const Vec3 Xji = a.referencePosition[j] - a.referencePosition[i];
+        const float R2 = dot(Xji, Xji);
+        if (!(R2 > 0.0f && R2 < H2)) return;
+        const float k = stiffness * pairDensity * pairDensity * a.mass[j] * brookshawWeight(a.kernel, Xji, R2);
+        const Vec3 rest = 0.5f * (mul(a.deformation[i], Xji) + mul(a.deformation[j], Xji));  // (F_i + F_j) X_ji / 2
+        acc += (k * dot(xji - rest, n)) * n;
+        springs += k;
     });
     a.acceleration[i] += acc;
     a.stress[i] = H;
+    if (springs > 0.0f) a.waveRate[i] = sqrtf(a.waveRate[i] * a.waveRate[i] + 2.0f * springs);
+}
+
+/// F_i <- (I + dt L_i + dt^2 L_i^2 / 2) F_i: the deformation gradient from the rest state, dF/dt
+/// = L F, over the step the positions just drifted (L from the half-kicked velocities that drove
+/// the drift), to second order in dt so that a rigid spin keeps det F = 1 to O(dt^3) a step.
+MM_INLINE void advanceDeformationGradient(int i, const Mat3* gradient, const uint32_t* material,
+                                          const SolidMaterial* solids, float dt, Mat3* deformation) {
+    const SolidMaterial& m = solids[material[i]];
+    if (m.model == SolidModel::None || !m.quadraticFit || !(m.hourglassStiffness > 0.0f)) return;
+    const Mat3 L = gradient[i];
+    Mat3 step = mul(L, L);
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) step.m[r][c] = (r == c ? 1.0f : 0.0f) + dt * L.m[r][c] + 0.5f * dt * dt * step.m[r][c];
+    deformation[i] = mul(step, deformation[i]);
 }
 
 struct SolidForceArgs {

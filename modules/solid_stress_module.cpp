@@ -1,6 +1,7 @@
 #include "modules/solid_stress_module.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 
 #include "solver/errors.h"
@@ -8,6 +9,14 @@
 #include "solver/simulation.h"
 
 namespace mmsim {
+
+namespace {
+bool usesHourglassStiffness(const std::vector<SolidMaterial>& solids) {
+    return std::any_of(solids.begin(), solids.end(), [](const SolidMaterial& m) {
+        return m.model != SolidModel::None && m.quadraticFit && m.hourglassStiffness > 0.0f;
+    });
+}
+}  // namespace
 
 SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMaterial>& solids,
                                      const std::vector<uint32_t>& particleMaterials, float particleSpacing, float cfl)
@@ -18,8 +27,10 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
                                        [](const SolidMaterial& m) { return m.model != SolidModel::None && m.artificialStress > 0.0f; })),
       anyHourglassControl_(std::any_of(solids.begin(), solids.end(),
                                        [](const SolidMaterial& m) {
-                                           return m.model != SolidModel::None && m.quadraticFit && m.hourglassControl > 0.0f;
+                                           return m.model != SolidModel::None && m.quadraticFit &&
+                                                  (m.hourglassControl > 0.0f || m.hourglassStiffness > 0.0f);
                                        })),
+      anyHourglassStiffness_(usesHourglassStiffness(solids)),
       rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0), artificialRate_(backend, 0),
       hourglassStress_(backend, 0),
       spacing_(particleSpacing), cfl_(cfl) {
@@ -65,6 +76,16 @@ void SolidStressModule::computeState(StepContext& ctx) {
                        p.get<Mat3>(field::solidVelocityGradient), p.find<float>(field::phase), p.get<SymTensor>(field::stress),
                        ctx.dt};
     parallelFor(ctx.backend, "solid_stress_update", n, MM_DEVICE_LAMBDA(int i) { updateDeviatoricStress(i, u); });
+    if (anyHourglassStiffness_) {
+        const Mat3* gradient = u.gradient;
+        const uint32_t* material = u.material;
+        const SolidMaterial* solids = u.solids;
+        Mat3* deformation = p.get<Mat3>(field::deformationGradient);
+        const float dt = ctx.dt;
+        parallelFor(ctx.backend, "solid_deformation_gradient", n, MM_DEVICE_LAMBDA(int i) {
+            advanceDeformationGradient(i, gradient, material, solids, dt, deformation);
+        });
+    }
 
     const SolidMaterial* solids = solids_.data();
     const uint32_t* material = u.material;
@@ -91,8 +112,9 @@ void SolidStressModule::addForces(StepContext& ctx) {
     if (anyHourglassControl_) {
         HourglassArgs h{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), material, solids, rows, p.get<Mat3>(field::solidVelocityGradient),
-                        ctx.grid, ctx.kernel, p.get<Vec3>(field::acceleration), hourglassStress};
-        parallelFor(ctx.backend, "solid_hourglass_damping", n, MM_DEVICE_LAMBDA(int i) { addHourglassDamping(i, h); });
+                        p.find<Vec3>(field::referencePosition), p.find<Mat3>(field::deformationGradient),
+                        ctx.grid, ctx.kernel, p.get<Vec3>(field::acceleration), hourglassStress, waveRate_.data()};
+        parallelFor(ctx.backend, "solid_hourglass_control", n, MM_DEVICE_LAMBDA(int i) { addHourglassControl(i, h); });
     }
     if (anyQuadraticFit_)
         parallelFor(ctx.backend, "solid_stress_rows", n, MM_DEVICE_LAMBDA(int i) {
@@ -175,6 +197,11 @@ ModuleSpec solidStressModuleSpec() {
                            "xi of the quadratic fit's hourglass damping: the part of a pair's relative velocity "
                            "that the fitted gradients do not explain is damped at viscosity xi c_P h"),
                  {"elastic", "plastic"}),
+        forKinds(numberKey("hourglass_stiffness", "", 0.0, Range::closed(0.0, 10.0),
+                           "alpha of the quadratic fit's hourglass stiffness: the part of a pair's offset that "
+                           "the deformation gradients from the rest state do not explain is held by a spring of "
+                           "alpha G; it keeps a body at rest from pairing up, where the damping has no velocity to act on"),
+                 {"elastic", "plastic"}),
         // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
         forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),
         forKinds(requiredNumberKey("cohesion", "Pa", Range::positive(),
@@ -207,7 +234,24 @@ ModuleSpec solidStressModuleSpec() {
     FieldSpec gradient{field::solidVelocityGradient, FieldType::Float32, 9, "1/s",
                        "velocity gradient (grad u)_ij of solid particles (zero in liquids)"};
     gradient.scratch = true;
-    m.particleFields = {stress, gradient};
+    auto stiffnessNeeded = [](const SimulationSetup& s) { return usesHourglassStiffness(s.solids); };
+    FieldSpec reference{field::referencePosition, FieldType::Float32, 3, "m",
+                        "each particle's position in the rest state its hourglass stiffness measures from"};
+    reference.needed = stiffnessNeeded;
+    FieldSpec deformation{field::deformationGradient, FieldType::Float32, 9, "1",
+                          "deformation gradient F_ab = dx_a / dX_b from that rest state"};
+    deformation.needed = stiffnessNeeded;
+    m.particleFields = {stress, gradient, reference, deformation};
+    m.initializeFields = [](const SimulationSetup& s, ParticleStore& p) {
+        if (!p.has(field::referencePosition)) return;
+        std::vector<uint32_t> words(s.position.size() * 3), identity(s.position.size() * 9);
+        std::memcpy(words.data(), s.position.data(), words.size() * 4);
+        p.uploadWords(field::referencePosition, words);
+        const float one = 1.0f;
+        for (std::size_t i = 0; i < s.position.size(); ++i)
+            for (int d = 0; d < 3; ++d) std::memcpy(&identity[i * 9 + std::size_t(d) * 4], &one, 4);
+        p.uploadWords(field::deformationGradient, identity);
+    };
     m.reads = {field::phase};  // the phase blend of (24, 26)
     m.create = [](const SimulationSetup& s) {
         return std::make_unique<SolidStressModule>(s.backend, s.solids, s.material, s.particleSpacing, s.timeStep.cfl);

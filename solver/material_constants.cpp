@@ -64,6 +64,7 @@ void deriveMaterialConstants(SimulationSetup& s, float deltaSph) {
             solid.artificialStress = float(v.number("artificial_stress"));
             solid.quadraticFit = v.choice("stress_operators") == "quadratic_fit" ? 1 : 0;
             solid.hourglassControl = kind == "granular" ? 0.0f : float(v.number("hourglass_control"));
+            solid.hourglassStiffness = kind == "granular" ? 0.0f : float(v.number("hourglass_stiffness"));
             f.quadraticFitPairs = solid.quadraticFit;
             // Solids may carry tension, except granular matter beyond its cone's apex.
             f.pressureFloor = -3.0e38f;

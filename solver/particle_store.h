@@ -5,6 +5,7 @@
 // without reallocating every step. Reordering (the neighbour sort) gathers every field at once,
 // so a module's own fields follow the particles without the module knowing.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@
 #include "solver/device_buffer.h"
 
 namespace mmsim {
+
+struct SimulationSetup;
 
 enum class FieldType { Float32, UInt32 };
 
@@ -36,6 +39,10 @@ struct FieldSpec {
     float initialValue = 0.0f;
     /// One component per material of the scene (concentrations), whatever `components` says.
     bool perMaterial = false;
+    /// Whether a scene with the module on allocates the field (default: yes); a module whose
+    /// field serves one of its options (the hourglass stiffness's rest state) leaves it out
+    /// of the scenes without that option.
+    std::function<bool(const SimulationSetup&)> needed;
 };
 
 /// Names of the fields every scene has.

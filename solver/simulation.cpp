@@ -103,9 +103,12 @@ std::vector<Simulation::ActiveModule> Simulation::makeModules(const SimulationSe
     std::vector<ActiveModule> modules;
     for (const ModuleSpec* spec : s.modules) {
         if (spec->needed && !spec->needed(s)) continue;
-        std::vector<FieldSpec> fields = spec->particleFields;
-        for (FieldSpec& f : fields)
+        std::vector<FieldSpec> fields;
+        for (FieldSpec f : spec->particleFields) {
+            if (f.needed && !f.needed(s)) continue;
             if (f.perMaterial) f.components = int(s.materialValues.size());
+            fields.push_back(f);
+        }
         modules.push_back({spec, spec->create(s), fields});
     }
     return modules;

@@ -1,8 +1,11 @@
-// The quadratic fit's hourglass damping (addHourglassDamping, kernels/solid_operators.h).
+// The quadratic fit's hourglass control (addHourglassControl, kernels/solid_operators.h).
 //  - On a lattice block with its faces, edges and corners: it leaves every linear velocity
 //    field (rigid spin and a stretch) alone, and a quadratic one (bending) inside the block;
 //    on random velocities it conserves momentum and only ever takes energy out, its pair term
 //    and its stress through the fit's adjoint together.
+//  - Its stiffness leaves a block alone that a rigid rotation with a stretch, or a bending,
+//    has carried from its rest state; it pulls back a zigzag from it, with momentum and angular
+//    momentum exact; the deformation gradient's update keeps a spin's det F = 1.
 //  - An elastic cube of 5 cm at 4 mm landing flat at 1.63 m/s (the jelly's impact speed):
 //    without the damping its particles pair up until its density explodes, 23 ms after the
 //    impact; with it none comes within 0.75 spacings of another, and it keeps its bounce.
@@ -71,9 +74,9 @@ Damped dampingOf(int n, Field velocityAt) {
     SolidOperatorArgs g{x, v, mass, density, material, &solid, stress.data(), pressure.data(), nullptr, grid.view(),
                         BoundaryView{}, kSpacing, kernel, rows.data(), gradient.data(), waveRate.data()};
     for (int i = 0; i < count; ++i) computeSolidOperator(i, g);
-    HourglassArgs h{x, v, mass, density, material, &solid, rows.data(), gradient.data(), grid.view(), kernel,
-                    acceleration.data(), hourglassStress.data()};
-    for (int i = 0; i < count; ++i) addHourglassDamping(i, h);
+    HourglassArgs h{x, v, mass, density, material, &solid, rows.data(), gradient.data(), nullptr, nullptr, grid.view(),
+                    kernel, acceleration.data(), hourglassStress.data(), waveRate.data()};
+    for (int i = 0; i < count; ++i) addHourglassControl(i, h);
     out.pairTerm = acceleration;
     for (int i = 0; i < count; ++i)
         multiplyStressIntoRows(i, rows.data(), stress.data(), pressure.data(), hourglassStress.data(), material, &solid);
@@ -170,6 +173,144 @@ TEST_CASE("the hourglass damping conserves momentum and only takes energy out", 
         CHECK(std::fabs(pairOnly / expected - 1.0) > 1e-2);
         CHECK(length(momentum) < 1e-4 * kMass * largest(d.total));
     }
+}
+
+namespace {
+constexpr float kShearModulus = 1000.0f, kStiffness = 1.0f;
+
+struct Stiffened {
+    std::vector<Vec3> position, acceleration;
+    std::vector<float> waveRate;
+};
+
+/// The stiffness alone (no damping, no velocity) on an n^3 block whose rest state is a lattice X,
+/// carried to x = place(X) + offset(X) with deformation gradients F = gradientAt(X).
+template <typename Place, typename Gradient, typename Offset>
+Stiffened stiffnessOf(int n, Place place, Gradient gradientAt, Offset offset) {
+    std::vector<Vec3> rest, points;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                rest.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
+                points.push_back(place(rest.back()) + offset(rest.back()));
+            }
+    const int count = int(points.size());
+    const std::size_t size = std::size_t(count);
+    ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
+    NeighbourGrid grid(Backend::Cpu, Vec3{-0.2f, -0.2f, -0.2f}, Vec3{0.3f, 0.3f, 0.3f}, kH);
+    grid.sortAndBuild(store);
+    const Vec3* x = store.get<Vec3>(field::position);
+    const uint32_t* id = store.get<uint32_t>(field::id);
+    float* mass = store.get<float>(field::mass);
+    float* density = store.get<float>(field::density);
+    uint32_t* material = store.get<uint32_t>(field::material);
+    std::vector<Vec3> velocity(size, Vec3{0.0f, 0.0f, 0.0f}), reference(size), acceleration(size, Vec3{0, 0, 0});
+    std::vector<Mat3> gradient(size, zeroMat3()), deformation(size), hourglassStress(size);
+    for (int i = 0; i < count; ++i) {
+        mass[i] = kMass;
+        density[i] = 1000.0f;
+        material[i] = 0;
+        reference[std::size_t(i)] = rest[id[i]];
+        deformation[std::size_t(i)] = gradientAt(rest[id[i]]);
+    }
+    SolidMaterial solid{};
+    solid.model = SolidModel::Elastic;
+    solid.quadraticFit = 1;
+    solid.shearModulus = kShearModulus;
+    solid.hourglassStiffness = kStiffness;
+    std::vector<SolidOperatorRows> rows(size, SolidOperatorRows{});
+    Stiffened out;
+    out.waveRate.assign(size, 0.0f);
+    HourglassArgs h{x, velocity.data(), mass, density, material, &solid, rows.data(), gradient.data(), reference.data(),
+                    deformation.data(), grid.view(), makeKernelParams(kH), acceleration.data(), hourglassStress.data(),
+                    out.waveRate.data()};
+    for (int i = 0; i < count; ++i) addHourglassControl(i, h);
+    out.position.assign(x, x + count);
+    out.acceleration = acceleration;
+    return out;
+}
+
+/// Rotation by 0.7 rad about z, with a stretch of 10 % along x before it.
+Mat3 rotatedStretch() {
+    const float c = std::cos(0.7f), s = std::sin(0.7f);
+    Mat3 R = identityMat3(), S = identityMat3();
+    R.m[0][0] = c, R.m[0][1] = -s, R.m[1][0] = s, R.m[1][1] = c;
+    S.m[0][0] = 1.1f;
+    return mul(R, S);
+}
+
+/// The parity zigzag of a lattice point, +-1 mm along y: what no gradient sees.
+Vec3 zigzagAt(Vec3 X) {
+    const int parity = int(std::lround(X.x / kSpacing + X.y / kSpacing + X.z / kSpacing)) % 2;
+    return Vec3{0.0f, parity ? 1e-3f : -1e-3f, 0.0f};
+}
+}  // namespace
+
+TEST_CASE("the hourglass stiffness leaves deformations from the rest state alone and pulls a zigzag back",
+          "[unit][solid]") {
+    const Mat3 F = rotatedStretch();
+    auto affine = [&](Vec3 X) { return mul(F, X); };
+    auto uniform = [&](Vec3) { return F; };
+    auto none = [](Vec3) { return Vec3{0.0f, 0.0f, 0.0f}; };
+    const Stiffened zigzag = stiffnessOf(6, affine, uniform, [&](Vec3 X) { return mul(F, zigzagAt(X)); });
+    const double scale = largest(zigzag.acceleration);
+    REQUIRE(scale > 0.0);
+    // Rotated and stretched: every pair's offset is F X_ji, at every particle, corners too.
+    const Stiffened carried = stiffnessOf(6, affine, uniform, none);
+    // Bent, x = X + (0, 4 X_x^2, 0) with F = I + (0, 8 X_x, 0) (x) e_x: the mean of the two
+    // gradients is exact along every pair of a quadratic map.
+    const Stiffened bent = stiffnessOf(
+        6, [](Vec3 X) { return X + Vec3{0.0f, 4.0f * X.x * X.x, 0.0f}; },
+        [](Vec3 X) {
+            Mat3 G = identityMat3();
+            G.m[1][0] = 8.0f * X.x;
+            return G;
+        },
+        none);
+    MMSIM_MEASURED("largest stiffness: zigzag of 1 mm " << scale << " m/s^2, rotated and stretched "
+                                                        << largest(carried.acceleration) << ", bent "
+                                                        << largest(bent.acceleration));
+    CHECK(largest(carried.acceleration) < 1e-4 * scale);
+    CHECK(largest(bent.acceleration) < 1e-4 * scale);
+    // The zigzag is pulled back: its springs do negative work on it, sum m a . d < 0, and as a
+    // central pair force it leaves momentum and angular momentum alone.
+    double work = 0.0;
+    Vec3 momentum{0.0f, 0.0f, 0.0f}, angular{0.0f, 0.0f, 0.0f};
+    for (std::size_t i = 0; i < zigzag.position.size(); ++i) {
+        const Vec3 a = zigzag.acceleration[i], x = zigzag.position[i];
+        work += double(dot(a, mul(F, zigzagAt(mul(inverse(F, det(F)), x)))));
+        momentum += kMass * a;
+        angular += kMass * Vec3{x.y * a.z - x.z * a.y, x.z * a.x - x.x * a.z, x.x * a.y - x.y * a.x};
+    }
+    CHECK(work < 0.0);
+    CHECK(length(momentum) < 1e-5 * kMass * scale * 216);
+    CHECK(length(angular) < 1e-5 * kMass * scale * 216 * 0.1);
+    // Its springs are in the time step's rate: a few times c_S / dp (c_S = 1 m/s here).
+    const double rate = *std::max_element(zigzag.waveRate.begin(), zigzag.waveRate.end());
+    CHECK(rate > 1.0 * std::sqrt(kShearModulus / 1000.0) / kSpacing);
+    CHECK(rate < 20.0 * std::sqrt(kShearModulus / 1000.0) / kSpacing);
+}
+
+TEST_CASE("the deformation gradient's update follows a rigid spin", "[unit][solid]") {
+    // dF/dt = L F with L a spin of 20 rad/s, for one turn in 2,000 steps: F is the rotation by
+    // the angle turned, det F = 1 within 1e-4 (the update's error is O(dt^3) a step).
+    SolidMaterial solid{};
+    solid.model = SolidModel::Elastic;
+    solid.quadraticFit = 1;
+    solid.hourglassStiffness = 1.0f;
+    Mat3 L = zeroMat3(), F = identityMat3();
+    L.m[0][1] = -20.0f, L.m[1][0] = 20.0f;
+    const uint32_t material = 0;
+    const int steps = 2000;
+    const float omega = 20.0f, turn = 2.0f * 3.14159265f / omega, dt = turn / float(steps);
+    for (int k = 0; k < steps / 4; ++k) advanceDeformationGradient(0, &L, &material, &solid, dt, &F);
+    MMSIM_MEASURED("after a quarter turn: F_xy " << F.m[0][1] << " F_yx " << F.m[1][0] << " det " << det(F));
+    CHECK(std::fabs(F.m[0][1] + 1.0f) < 1e-3);
+    CHECK(std::fabs(F.m[1][0] - 1.0f) < 1e-3);
+    CHECK(std::fabs(F.m[0][0]) < 1e-3);
+    for (int k = steps / 4; k < steps; ++k) advanceDeformationGradient(0, &L, &material, &solid, dt, &F);
+    CHECK(std::fabs(det(F) - 1.0f) < 1e-4);
+    CHECK(std::fabs(F.m[0][0] - 1.0f) < 1e-3);
 }
 
 namespace {
