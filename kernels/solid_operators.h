@@ -361,7 +361,7 @@ struct HourglassArgs {
     const SolidOperatorRows* rows;  // B_i, for the walls' weight in each fit
     const Mat3* gradient;           // (grad u)_i of computeSolidOperator
     const Vec3* referencePosition;  // X_i, the rest state; null without the stiffness
-    const Mat3* deformation;        // F_i (advanceDeformationGradient); null without the stiffness
+    const Mat3* deformation;        // F_i (computeRestGradient); null without the stiffness
     GridView grid;
     KernelParams kernel;
     Vec3* acceleration;  // in/out: the pairs' damping and stiffness are added
@@ -387,8 +387,8 @@ struct HourglassArgs {
 ///
 /// Stiffness, on positions. The damping stops a zigzag growing fast, not one that creeps in at
 /// rest, where the velocities are near zero. The part of a pair's offset that the mean of their
-/// deformation gradients does not explain, e_ij = (x_ji - (F_i + F_j) X_ji / 2) . n_ij, with X the
-/// rest state, is the time integral of s_ij, and is held by a spring of stiffness
+/// deformation gradients (computeRestGradient) does not explain, e_ij = (x_ji - (F_i + F_j) X_ji /
+/// 2) . n_ij, with X the rest state, is held by a spring of stiffness
 /// k_ij = alpha G (2 / (rho_i + rho_j))^2 m_j w(X_ij): a_i = sum_j k_ij e_ij n_ij, a central
 /// pair force (momentum and angular momentum exact) that is -dE/dx of E = 1/2 sum m_i k_ij e_ij^2
 /// to first order in e. Weighed in the rest state, a pair that was not neighbours there (a
@@ -403,7 +403,7 @@ MM_INLINE void addHourglassControl(int i, const HourglassArgs& a) {
         return;
     }
     const float nu = m.hourglassControl * m.waveSpeed * (0.5f * a.kernel.H) * (1.0f - a.rows[i].wallWeight);
-    const bool stiff = a.referencePosition && m.hourglassStiffness > 0.0f;
+    const bool stiff = a.referencePosition && m.hourglassStiffness > 0.0f && det(a.deformation[i]) > 0.0f;
     const float stiffness = stiff ? m.hourglassStiffness * m.shearModulus : 0.0f;
     const float H2 = a.kernel.H * a.kernel.H;
     const Vec3 xi = a.position[i], ui = a.velocity[i];
@@ -422,7 +422,7 @@ MM_INLINE void addHourglassControl(int i, const HourglassArgs& a) {
             acc += cs * n;
             addOuter(H, n, xji, -0.5f * a.density[i] * cs);
         }
-        if (!stiff) return;
+        if (!stiff || !(det(a.deformation[j]) > 0.0f)) return;
         const Vec3 Xji = a.referencePosition[j] - a.referencePosition[i];
         const float R2 = dot(Xji, Xji);
         if (!(R2 > 0.0f && R2 < H2)) return;
@@ -436,18 +436,57 @@ MM_INLINE void addHourglassControl(int i, const HourglassArgs& a) {
     if (springs > 0.0f) a.waveRate[i] = sqrtf(a.waveRate[i] * a.waveRate[i] + 2.0f * springs);
 }
 
-/// F_i <- (I + dt L_i + dt^2 L_i^2 / 2) F_i: the deformation gradient from the rest state, dF/dt
-/// = L F, over the step the positions just drifted (L from the half-kicked velocities that drove
-/// the drift), to second order in dt so that a rigid spin keeps det F = 1 to O(dt^3) a step.
-MM_INLINE void advanceDeformationGradient(int i, const Mat3* gradient, const uint32_t* material,
-                                          const SolidMaterial* solids, float dt, Mat3* deformation) {
-    const SolidMaterial& m = solids[material[i]];
+struct RestGradientArgs {
+    const Vec3* position;
+    const Vec3* referencePosition;  // X_i, the rest state
+    const float* mass;
+    const float* density;
+    const uint32_t* material;
+    const SolidMaterial* solids;
+    GridView grid;
+    KernelParams kernel;
+    Mat3* deformation;  // out: F_i; zero where the rest state cannot be read (no stiffness there)
+};
+
+/// F_i = dx/dX, the weighted least-squares affine map x = c + F X over the particle's own body,
+/// itself included, with weights V_j W_ij: F = S_xX S_XX^-1 with the covariances S of the
+/// members' offsets from their weighted means. Exact for every affine map, and for a quadratic
+/// one where the neighbourhood is symmetric (the even terms do not tilt the fit). The fit's
+/// gradient (computeSolidOperator) takes each neighbour's offset from the particle itself, so
+/// at an edge it reads a particle pushed into the body partly as the body's deformation, and
+/// springs measured from it held the lowest edge of a landing jelly squeezed at 0.4 spacings;
+/// here the particle's own position is one member of the fit's centre. Read afresh each step
+/// from where the particles are, F does not drift (integrated as dF/dt = L F, its errors
+/// stayed, and the springs pushed a surface on after them). Where the rest neighbourhood is
+/// degenerate or det F is outside [0.1, 10] (a fold), F is zero and the particle takes no
+/// stiffness.
+MM_INLINE void computeRestGradient(int i, const RestGradientArgs& a) {
+    const uint32_t mi = a.material[i];
+    const SolidMaterial& m = a.solids[mi];
+    a.deformation[i] = zeroMat3();
     if (m.model == SolidModel::None || !m.quadraticFit || !(m.hourglassStiffness > 0.0f)) return;
-    const Mat3 L = gradient[i];
-    Mat3 step = mul(L, L);
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) step.m[r][c] = (r == c ? 1.0f : 0.0f) + dt * L.m[r][c] + 0.5f * dt * dt * step.m[r][c];
-    deformation[i] = mul(step, deformation[i]);
+    const Vec3 xi = a.position[i], Xi = a.referencePosition[i];
+    float S = a.mass[i] / a.density[i] * kernelW(a.kernel, 0.0f);
+    Vec3 meanx{0.0f, 0.0f, 0.0f}, meanX{0.0f, 0.0f, 0.0f};  // weighted sums of the offsets from i
+    Mat3 xX = zeroMat3(), XX = zeroMat3();
+    forEachNeighbour(a.grid, a.position, xi, a.kernel.H * a.kernel.H, [&](uint32_t j, Vec3 xij, float r2) {
+        if (r2 == 0.0f || a.material[j] != mi) return;
+        const float w = a.mass[j] / a.density[j] * kernelW(a.kernel, sqrtf(r2));
+        const Vec3 Xji = a.referencePosition[j] - Xi;
+        S += w;
+        meanx += w * (-xij);
+        meanX += w * Xji;
+        addOuter(xX, -xij, Xji, w);
+        addOuter(XX, Xji, Xji, w);
+    });
+    meanx = (1.0f / S) * meanx;
+    addOuter(xX, meanx, meanX, -1.0f);
+    addOuter(XX, (1.0f / S) * meanX, meanX, -1.0f);
+    const float h = 0.5f * a.kernel.H, dXX = det(XX), scale = S * h * h;
+    if (!(dXX > 1e-3f * scale * scale * scale)) return;
+    const Mat3 F = mul(xX, inverse(XX, dXX));
+    const float dF = det(F);
+    if (dF > 0.1f && dF < 10.0f) a.deformation[i] = F;
 }
 
 struct SolidForceArgs {

@@ -32,7 +32,7 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
                                        })),
       anyHourglassStiffness_(usesHourglassStiffness(solids)),
       rows_(backend, 0), artificial_(backend, 0), waveRate_(backend, 0), artificialRate_(backend, 0),
-      hourglassStress_(backend, 0),
+      hourglassStress_(backend, 0), restGradient_(backend, 0),
       spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
     std::vector<bool> present(solids.size(), false);
@@ -43,7 +43,8 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
 
 std::size_t SolidStressModule::scratchBytesPerParticle() const {
     return sizeof(SymTensor) + (anyQuadraticFit_ ? sizeof(SolidOperatorRows) + sizeof(float) : 0) +
-           (anyArtificialStress_ ? sizeof(float) : 0) + (anyHourglassControl_ ? sizeof(Mat3) : 0);
+           (anyArtificialStress_ ? sizeof(float) : 0) + (anyHourglassControl_ ? sizeof(Mat3) : 0) +
+           (anyHourglassStiffness_ ? sizeof(Mat3) : 0);
 }
 
 void SolidStressModule::computeKinematics(StepContext& ctx) {
@@ -58,6 +59,7 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
         }
         if (anyArtificialStress_) artificialRate_.resize(capacity);
         if (anyHourglassControl_) hourglassStress_.resize(capacity);
+        if (anyHourglassStiffness_) restGradient_.resize(capacity);
     }
     SolidOperatorArgs g{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), p.get<uint32_t>(field::material), solids_.data(),
@@ -67,6 +69,11 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
                         anyQuadraticFit_ ? rows_.data() : nullptr, p.get<Mat3>(field::solidVelocityGradient),
                         anyQuadraticFit_ ? waveRate_.data() : nullptr};
     parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
+    if (anyHourglassStiffness_) {
+        RestGradientArgs r{g.position, p.get<Vec3>(field::referencePosition), g.mass, g.density, g.material, g.solids,
+                           ctx.grid, ctx.kernel, restGradient_.data()};
+        parallelFor(ctx.backend, "solid_rest_gradient", n, MM_DEVICE_LAMBDA(int i) { computeRestGradient(i, r); });
+    }
 }
 
 void SolidStressModule::computeState(StepContext& ctx) {
@@ -76,17 +83,6 @@ void SolidStressModule::computeState(StepContext& ctx) {
                        p.get<Mat3>(field::solidVelocityGradient), p.find<float>(field::phase), p.get<SymTensor>(field::stress),
                        ctx.dt};
     parallelFor(ctx.backend, "solid_stress_update", n, MM_DEVICE_LAMBDA(int i) { updateDeviatoricStress(i, u); });
-    if (anyHourglassStiffness_) {
-        const Mat3* gradient = u.gradient;
-        const uint32_t* material = u.material;
-        const SolidMaterial* solids = u.solids;
-        Mat3* deformation = p.get<Mat3>(field::deformationGradient);
-        const float dt = ctx.dt;
-        parallelFor(ctx.backend, "solid_deformation_gradient", n, MM_DEVICE_LAMBDA(int i) {
-            advanceDeformationGradient(i, gradient, material, solids, dt, deformation);
-        });
-    }
-
     const SolidMaterial* solids = solids_.data();
     const uint32_t* material = u.material;
     const SymTensor* stress = u.stress;
@@ -112,7 +108,7 @@ void SolidStressModule::addForces(StepContext& ctx) {
     if (anyHourglassControl_) {
         HourglassArgs h{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                         p.get<float>(field::density), material, solids, rows, p.get<Mat3>(field::solidVelocityGradient),
-                        p.find<Vec3>(field::referencePosition), p.find<Mat3>(field::deformationGradient),
+                        p.find<Vec3>(field::referencePosition), anyHourglassStiffness_ ? restGradient_.data() : nullptr,
                         ctx.grid, ctx.kernel, p.get<Vec3>(field::acceleration), hourglassStress, waveRate_.data()};
         parallelFor(ctx.backend, "solid_hourglass_control", n, MM_DEVICE_LAMBDA(int i) { addHourglassControl(i, h); });
     }
@@ -197,11 +193,17 @@ ModuleSpec solidStressModuleSpec() {
                            "xi of the quadratic fit's hourglass damping: the part of a pair's relative velocity "
                            "that the fitted gradients do not explain is damped at viscosity xi c_P h"),
                  {"elastic", "plastic"}),
-        forKinds(numberKey("hourglass_stiffness", "", 0.0, Range::closed(0.0, 10.0),
+        forKinds(numberKey("hourglass_stiffness", "", 0.5, Range::closed(0.0, 10.0),
                            "alpha of the quadratic fit's hourglass stiffness: the part of a pair's offset that "
                            "the deformation gradients from the rest state do not explain is held by a spring of "
                            "alpha G; it keeps a body at rest from pairing up, where the damping has no velocity to act on"),
-                 {"elastic", "plastic"}),
+                 {"elastic"}),
+        // A plastic body's rest lattice is not where it flows to: flattened to half its height,
+        // the springs would hold its vertical pairs at half a spacing (README, Solids).
+        forKinds(numberKey("hourglass_stiffness", "", 0.0, Range::closed(0.0, 10.0),
+                           "as for elastic bodies; off by default, since the springs hold the image of the rest "
+                           "lattice, which a plastic flow does not keep"),
+                 {"plastic"}),
         // Granular matter breaks into sheets and grains, where the quadratic fit has no bound.
         forKinds(choiceKey("stress_operators", "sph", {"sph"}, "the paper's SPH sums"), {"granular"}),
         forKinds(requiredNumberKey("cohesion", "Pa", Range::positive(),
@@ -234,23 +236,15 @@ ModuleSpec solidStressModuleSpec() {
     FieldSpec gradient{field::solidVelocityGradient, FieldType::Float32, 9, "1/s",
                        "velocity gradient (grad u)_ij of solid particles (zero in liquids)"};
     gradient.scratch = true;
-    auto stiffnessNeeded = [](const SimulationSetup& s) { return usesHourglassStiffness(s.solids); };
     FieldSpec reference{field::referencePosition, FieldType::Float32, 3, "m",
                         "each particle's position in the rest state its hourglass stiffness measures from"};
-    reference.needed = stiffnessNeeded;
-    FieldSpec deformation{field::deformationGradient, FieldType::Float32, 9, "1",
-                          "deformation gradient F_ab = dx_a / dX_b from that rest state"};
-    deformation.needed = stiffnessNeeded;
-    m.particleFields = {stress, gradient, reference, deformation};
+    reference.needed = [](const SimulationSetup& s) { return usesHourglassStiffness(s.solids); };
+    m.particleFields = {stress, gradient, reference};
     m.initializeFields = [](const SimulationSetup& s, ParticleStore& p) {
         if (!p.has(field::referencePosition)) return;
-        std::vector<uint32_t> words(s.position.size() * 3), identity(s.position.size() * 9);
+        std::vector<uint32_t> words(s.position.size() * 3);
         std::memcpy(words.data(), s.position.data(), words.size() * 4);
         p.uploadWords(field::referencePosition, words);
-        const float one = 1.0f;
-        for (std::size_t i = 0; i < s.position.size(); ++i)
-            for (int d = 0; d < 3; ++d) std::memcpy(&identity[i * 9 + std::size_t(d) * 4], &one, 4);
-        p.uploadWords(field::deformationGradient, identity);
     };
     m.reads = {field::phase};  // the phase blend of (24, 26)
     m.create = [](const SimulationSetup& s) {

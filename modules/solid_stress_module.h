@@ -14,9 +14,8 @@ namespace mmsim {
 
 namespace field {
 inline const char* const stress = "stress";
-// The hourglass stiffness's rest state X and deformation gradient F (addHourglassControl).
+// The hourglass stiffness's rest state X (addHourglassControl).
 inline const char* const referencePosition = "reference_position";
-inline const char* const deformationGradient = "deformation_gradient";
 }
 
 class SolidStressModule : public Module {
@@ -42,13 +41,14 @@ private:
     bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
     bool anyArtificialStress_;  // artificialRate_ exists only with it
     bool anyHourglassControl_;  // hourglassStress_ exists only with it (damping or stiffness)
-    bool anyHourglassStiffness_;  // the store has reference_position and deformation_gradient only with it
+    bool anyHourglassStiffness_;  // reference_position and restGradient_ exist only with it
     // Per particle, this step only:
     DeviceArray<SolidOperatorRows> rows_;  // B_i of the fit; sigma_i B_i once the forces begin
     DeviceArray<SymTensor> artificial_;
     DeviceArray<float> waveRate_;
     DeviceArray<float> artificialRate_;  // artificialStressRate (1/s)
     DeviceArray<Mat3> hourglassStress_;  // the hourglass damping's stress (addHourglassControl)
+    DeviceArray<Mat3> restGradient_;     // F from the rest state (computeRestGradient)
     float spacing_;
     float cfl_;
 };

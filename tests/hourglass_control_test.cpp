@@ -5,7 +5,7 @@
 //    and its stress through the fit's adjoint together.
 //  - Its stiffness leaves a block alone that a rigid rotation with a stretch, or a bending,
 //    has carried from its rest state; it pulls back a zigzag from it, with momentum and angular
-//    momentum exact; the deformation gradient's update keeps a spin's det F = 1.
+//    momentum exact.
 //  - An elastic cube of 5 cm at 4 mm landing flat at 1.63 m/s (the jelly's impact speed):
 //    without the damping its particles pair up until its density explodes, 23 ms after the
 //    impact; with it none comes within 0.75 spacings of another, and it keeps its bounce.
@@ -179,14 +179,15 @@ namespace {
 constexpr float kShearModulus = 1000.0f, kStiffness = 1.0f;
 
 struct Stiffened {
-    std::vector<Vec3> position, acceleration;
+    std::vector<Vec3> position, reference, acceleration;
+    std::vector<Mat3> deformation;  // computeRestGradient's
     std::vector<float> waveRate;
 };
 
 /// The stiffness alone (no damping, no velocity) on an n^3 block whose rest state is a lattice X,
-/// carried to x = place(X) + offset(X) with deformation gradients F = gradientAt(X).
-template <typename Place, typename Gradient, typename Offset>
-Stiffened stiffnessOf(int n, Place place, Gradient gradientAt, Offset offset) {
+/// carried to x = place(X) + offset(X).
+template <typename Place, typename Offset>
+Stiffened stiffnessOf(int n, Place place, Offset offset) {
     std::vector<Vec3> rest, points;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
@@ -199,30 +200,44 @@ Stiffened stiffnessOf(int n, Place place, Gradient gradientAt, Offset offset) {
     ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
     NeighbourGrid grid(Backend::Cpu, Vec3{-0.2f, -0.2f, -0.2f}, Vec3{0.3f, 0.3f, 0.3f}, kH);
     grid.sortAndBuild(store);
-    const Vec3* x = store.get<Vec3>(field::position);
+    Vec3* x = store.get<Vec3>(field::position);
+    Vec3* v = store.get<Vec3>(field::velocity);
     const uint32_t* id = store.get<uint32_t>(field::id);
     float* mass = store.get<float>(field::mass);
     float* density = store.get<float>(field::density);
     uint32_t* material = store.get<uint32_t>(field::material);
-    std::vector<Vec3> velocity(size, Vec3{0.0f, 0.0f, 0.0f}), reference(size), acceleration(size, Vec3{0, 0, 0});
-    std::vector<Mat3> gradient(size, zeroMat3()), deformation(size), hourglassStress(size);
+    Stiffened out;
+    out.reference.resize(size);
     for (int i = 0; i < count; ++i) {
+        v[i] = Vec3{0.0f, 0.0f, 0.0f};
         mass[i] = kMass;
         density[i] = 1000.0f;
         material[i] = 0;
-        reference[std::size_t(i)] = rest[id[i]];
-        deformation[std::size_t(i)] = gradientAt(rest[id[i]]);
+        out.reference[std::size_t(i)] = rest[id[i]];
     }
     SolidMaterial solid{};
     solid.model = SolidModel::Elastic;
     solid.quadraticFit = 1;
+    solid.waveSpeed = kWaveSpeed;
     solid.shearModulus = kShearModulus;
     solid.hourglassStiffness = kStiffness;
-    std::vector<SolidOperatorRows> rows(size, SolidOperatorRows{});
-    Stiffened out;
+    std::vector<SymTensor> stress(size, SymTensor{});
+    std::vector<float> pressure(size, 0.0f);
+    std::vector<Mat3> gradient(size), hourglassStress(size);
+    std::vector<SolidOperatorRows> rows(size);
+    std::vector<Vec3> acceleration(size, Vec3{0.0f, 0.0f, 0.0f});
     out.waveRate.assign(size, 0.0f);
-    HourglassArgs h{x, velocity.data(), mass, density, material, &solid, rows.data(), gradient.data(), reference.data(),
-                    deformation.data(), grid.view(), makeKernelParams(kH), acceleration.data(), hourglassStress.data(),
+    out.deformation.resize(size);
+    const KernelParams kernel = makeKernelParams(kH);
+    SolidOperatorArgs g{x, v, mass, density, material, &solid, stress.data(), pressure.data(), nullptr, grid.view(),
+                        BoundaryView{}, kSpacing, kernel, rows.data(), gradient.data(), out.waveRate.data()};
+    for (int i = 0; i < count; ++i) computeSolidOperator(i, g);
+    for (float& r : out.waveRate) r = 0.0f;  // the springs' share alone
+    RestGradientArgs r{x, out.reference.data(), mass, density, material, &solid, grid.view(), kernel,
+                       out.deformation.data()};
+    for (int i = 0; i < count; ++i) computeRestGradient(i, r);
+    HourglassArgs h{x, v, mass, density, material, &solid, rows.data(), gradient.data(), out.reference.data(),
+                    out.deformation.data(), grid.view(), kernel, acceleration.data(), hourglassStress.data(),
                     out.waveRate.data()};
     for (int i = 0; i < count; ++i) addHourglassControl(i, h);
     out.position.assign(x, x + count);
@@ -250,67 +265,51 @@ TEST_CASE("the hourglass stiffness leaves deformations from the rest state alone
           "[unit][solid]") {
     const Mat3 F = rotatedStretch();
     auto affine = [&](Vec3 X) { return mul(F, X); };
-    auto uniform = [&](Vec3) { return F; };
     auto none = [](Vec3) { return Vec3{0.0f, 0.0f, 0.0f}; };
-    const Stiffened zigzag = stiffnessOf(6, affine, uniform, [&](Vec3 X) { return mul(F, zigzagAt(X)); });
+    const Stiffened zigzag = stiffnessOf(6, affine, [&](Vec3 X) { return mul(F, zigzagAt(X)); });
     const double scale = largest(zigzag.acceleration);
     REQUIRE(scale > 0.0);
-    // Rotated and stretched: every pair's offset is F X_ji, at every particle, corners too.
-    const Stiffened carried = stiffnessOf(6, affine, uniform, none);
-    // Bent, x = X + (0, 4 X_x^2, 0) with F = I + (0, 8 X_x, 0) (x) e_x: the mean of the two
-    // gradients is exact along every pair of a quadratic map.
-    const Stiffened bent = stiffnessOf(
-        6, [](Vec3 X) { return X + Vec3{0.0f, 4.0f * X.x * X.x, 0.0f}; },
-        [](Vec3 X) {
-            Mat3 G = identityMat3();
-            G.m[1][0] = 8.0f * X.x;
-            return G;
-        },
-        none);
+    // Rotated and stretched: the fit reads F at every particle, corners too, and every pair's
+    // offset is F X_ji.
+    const Stiffened carried = stiffnessOf(6, affine, none);
+    double error = 0.0;
+    for (const Mat3& Fi : carried.deformation)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c) error = std::max(error, double(std::fabs(Fi.m[r][c] - F.m[r][c])));
+    // Bent, x = X + (0, 4 X_x^2, 0): inside the block, where every neighbourhood is symmetric,
+    // the fit reads a quadratic map exactly, and the mean of two exact gradients is exact
+    // along every pair.
+    const Stiffened bent = stiffnessOf(8, [](Vec3 X) { return X + Vec3{0.0f, 4.0f * X.x * X.x, 0.0f}; }, none);
+    double inner = 0.0;
+    for (std::size_t i = 0; i < bent.position.size(); ++i) {
+        const Vec3 p = (1.0f / kSpacing) * bent.reference[i];
+        if (std::min({p.x, p.y, p.z}) > 2.5f && std::max({p.x, p.y, p.z}) < 4.5f)
+            inner = std::max(inner, double(length(bent.acceleration[i])));
+    }
     MMSIM_MEASURED("largest stiffness: zigzag of 1 mm " << scale << " m/s^2, rotated and stretched "
-                                                        << largest(carried.acceleration) << ", bent "
-                                                        << largest(bent.acceleration));
+                                                        << largest(carried.acceleration) << " (F within " << error
+                                                        << "), bent " << inner);
+    CHECK(error < 1e-4);
     CHECK(largest(carried.acceleration) < 1e-4 * scale);
-    CHECK(largest(bent.acceleration) < 1e-4 * scale);
+    CHECK(inner < 1e-3 * scale);
     // The zigzag is pulled back: its springs do negative work on it, sum m a . d < 0, and as a
-    // central pair force it leaves momentum and angular momentum alone.
+    // central pair force they leave momentum and angular momentum alone.
     double work = 0.0;
     Vec3 momentum{0.0f, 0.0f, 0.0f}, angular{0.0f, 0.0f, 0.0f};
     for (std::size_t i = 0; i < zigzag.position.size(); ++i) {
         const Vec3 a = zigzag.acceleration[i], x = zigzag.position[i];
-        work += double(dot(a, mul(F, zigzagAt(mul(inverse(F, det(F)), x)))));
+        work += double(dot(a, mul(F, zigzagAt(zigzag.reference[i]))));
         momentum += kMass * a;
         angular += kMass * Vec3{x.y * a.z - x.z * a.y, x.z * a.x - x.x * a.z, x.x * a.y - x.y * a.x};
     }
     CHECK(work < 0.0);
     CHECK(length(momentum) < 1e-5 * kMass * scale * 216);
-    CHECK(length(angular) < 1e-5 * kMass * scale * 216 * 0.1);
+    CHECK(length(angular) < 1e-6 * kMass * scale * 216);
     // Its springs are in the time step's rate: a few times c_S / dp (c_S = 1 m/s here).
     const double rate = *std::max_element(zigzag.waveRate.begin(), zigzag.waveRate.end());
+    MMSIM_MEASURED("the springs' rate " << rate * kSpacing << " c_S / dp");
     CHECK(rate > 1.0 * std::sqrt(kShearModulus / 1000.0) / kSpacing);
     CHECK(rate < 20.0 * std::sqrt(kShearModulus / 1000.0) / kSpacing);
-}
-
-TEST_CASE("the deformation gradient's update follows a rigid spin", "[unit][solid]") {
-    // dF/dt = L F with L a spin of 20 rad/s, for one turn in 2,000 steps: F is the rotation by
-    // the angle turned, det F = 1 within 1e-4 (the update's error is O(dt^3) a step).
-    SolidMaterial solid{};
-    solid.model = SolidModel::Elastic;
-    solid.quadraticFit = 1;
-    solid.hourglassStiffness = 1.0f;
-    Mat3 L = zeroMat3(), F = identityMat3();
-    L.m[0][1] = -20.0f, L.m[1][0] = 20.0f;
-    const uint32_t material = 0;
-    const int steps = 2000;
-    const float omega = 20.0f, turn = 2.0f * 3.14159265f / omega, dt = turn / float(steps);
-    for (int k = 0; k < steps / 4; ++k) advanceDeformationGradient(0, &L, &material, &solid, dt, &F);
-    MMSIM_MEASURED("after a quarter turn: F_xy " << F.m[0][1] << " F_yx " << F.m[1][0] << " det " << det(F));
-    CHECK(std::fabs(F.m[0][1] + 1.0f) < 1e-3);
-    CHECK(std::fabs(F.m[1][0] - 1.0f) < 1e-3);
-    CHECK(std::fabs(F.m[0][0]) < 1e-3);
-    for (int k = steps / 4; k < steps; ++k) advanceDeformationGradient(0, &L, &material, &solid, dt, &F);
-    CHECK(std::fabs(det(F) - 1.0f) < 1e-4);
-    CHECK(std::fabs(F.m[0][0] - 1.0f) < 1e-3);
 }
 
 namespace {
@@ -322,19 +321,18 @@ struct Landing {
     long steps;
 };
 
-/// configs/jelly.json's elastic jelly as a 5 cm cube at 4 mm (2,028 particles), its face 15 mm
-/// above the floor at 1.63 m/s, the speed of its 0.15 m drop; 50 ms, the impact at 9 ms.
-Landing flatLanding(const std::vector<std::string>& settings) {
-    std::vector<std::string> overrides = {
-        R"(sources=[{"shape": "box", "min": [0.05, 0.015, 0.05], "max": [0.1, 0.065, 0.1], "material": "elastic_jelly",
-                     "velocity": [0, -1.63, 0]}])",
-        "materials.elastic_jelly.stress_operators=quadratic_fit"};
+/// configs/jelly.json's elastic jelly from `source` at spacing dp, run to `end`; the share of its
+/// particles paired up, its energy and its steps there.
+Landing landing(const std::string& source, double dp, double end, const std::vector<std::string>& settings) {
+    std::vector<std::string> overrides = {"sources=[" + source + "]",
+                                          "simulation.particle_spacing=" + std::to_string(dp),
+                                          "materials.elastic_jelly.stress_operators=quadratic_fit"};
     overrides.insert(overrides.end(), settings.begin(), settings.end());
     Simulation sim(buildSetup(test::loadConfig("jelly.json", overrides), test::backend()));
     sim.initialize();
     Landing r{"", 0.0, 1e30, 0.0, 0};
     try {
-        sim.advanceTo(0.05);
+        sim.advanceTo(end);
     } catch (const std::exception& e) {
         r.stopped = e.what();
         return r;
@@ -342,7 +340,6 @@ Landing flatLanding(const std::vector<std::string>& settings) {
     r.energy = sim.energy().total();
     r.steps = sim.stats().steps;
     const std::vector<Vec3> x = test::positionsOf(sim);
-    const double dp = 0.004;
     for (std::size_t i = 0; i < x.size(); ++i) {
         double nearest = 1e30;
         for (std::size_t j = 0; j < x.size(); ++j)
@@ -352,6 +349,14 @@ Landing flatLanding(const std::vector<std::string>& settings) {
     }
     return r;
 }
+
+/// A 5 cm cube of it at 4 mm (2,028 particles), its face 15 mm above the floor at 1.63 m/s, the
+/// speed of its 0.15 m drop; 50 ms, the impact at 9 ms.
+Landing flatLanding(const std::vector<std::string>& settings) {
+    return landing(R"({"shape": "box", "min": [0.05, 0.015, 0.05], "max": [0.1, 0.065, 0.1], "material": "elastic_jelly",
+                       "velocity": [0, -1.63, 0]})",
+                   0.004, 0.05, settings);
+}
 }  // namespace
 
 TEST_CASE("an elastic cube landing flat on the fit keeps its particles apart with the hourglass damping",
@@ -360,7 +365,8 @@ TEST_CASE("an elastic cube landing flat on the fit keeps its particles apart wit
     // 0.75 spacings, 4.7 % within 0.5, over a floor of 0.1 m) until, over the scene's floor, the
     // density explodes at the cube's centre at 32 ms; on `sph` 4.4 % (the closest 0.56
     // spacings); with the damping none, the closest 0.89. About 40 s on 2 threads.
-    const Landing damped = flatLanding({}), undamped = flatLanding({"materials.elastic_jelly.hourglass_control=0"}),
+    const Landing damped = flatLanding({}), undamped = flatLanding({"materials.elastic_jelly.hourglass_control=0",
+                                                                   "materials.elastic_jelly.hourglass_stiffness=0"}),
                   sph = flatLanding({"materials.elastic_jelly.stress_operators=sph"});
     MMSIM_MEASURED("at 50 ms: damped " << 100.0 * damped.paired << " % within 0.75 spacings (closest " << damped.closest
                                       << "), " << damped.energy << " J, " << damped.steps << " steps; sph "
@@ -377,4 +383,32 @@ TEST_CASE("an elastic cube landing flat on the fit keeps its particles apart wit
     // floor), at no more than 1.5 times its steps.
     CHECK(std::fabs(damped.energy / sph.energy - 1.0) < 0.05);
     CHECK(damped.steps <= 1.5 * sph.steps);
+}
+
+TEST_CASE("an elastic jelly landing on its edge on the fit keeps its particles apart with the hourglass stiffness",
+          "[validation][solid]") {
+    // jelly.json's 10 cm elastic jelly at 8 mm (2,197 particles), turned by its 20 degrees, its
+    // lowest edge 14 mm above the floor at 1.63 m/s; 0.15 s, bounced clear of the floor. The
+    // damping alone leaves its particles to pair up after the impact, slowly, where the
+    // velocities are small; the stiffness holds them. 2026-12-21, CPU: without the stiffness
+    // 3.96 % within 0.75 spacings, with it 0.55 % (the lowest edge, pressed in at the impact),
+    // none within 0.5, in 1,107 steps against 1,098. About 50 s on 2 threads.
+    const std::string edge = R"({"shape": "box", "min": [0.05, 0.035, 0.05], "max": [0.15, 0.135, 0.15],
+                                 "material": "elastic_jelly", "rotation": [0, 0, 20], "velocity": [0, -1.63, 0]})";
+    const Landing stiff = landing(edge, 0.008, 0.15, {}),
+                  damped = landing(edge, 0.008, 0.15, {"materials.elastic_jelly.hourglass_stiffness=0"});
+    MMSIM_MEASURED("at 0.15 s: with the stiffness " << 100.0 * stiff.paired << " % within 0.75 spacings (closest "
+                                                    << stiff.closest << "), " << stiff.energy << " J, " << stiff.steps
+                                                    << " steps; damping alone " << 100.0 * damped.paired << " % ("
+                                                    << damped.closest << "), " << damped.energy << " J, "
+                                                    << damped.steps << " steps");
+    REQUIRE(stiff.stopped.empty());
+    REQUIRE(damped.stopped.empty());
+    CHECK(damped.paired > 0.02);
+    CHECK(stiff.paired < 0.01);
+    CHECK(stiff.closest > 0.5);
+    // The springs hold shape, not motion: the bounce keeps its energy (within 15 % of the
+    // damping alone's, which loses more to the pairs it damps), and the step is the same.
+    CHECK(std::fabs(stiff.energy / damped.energy - 1.0) < 0.15);
+    CHECK(stiff.steps <= 1.05 * damped.steps);
 }
