@@ -318,6 +318,7 @@ struct Landing {
     double paired;   // share of particles with a neighbour closer than 0.75 spacings
     double closest;  // the closest pair, in spacings
     double energy;   // J, kinetic + gravitational + elastic at the end
+    double initialEnergy;  // J, the same at the start
     long steps;
 };
 
@@ -330,7 +331,7 @@ Landing landing(const std::string& source, double dp, double end, const std::vec
     overrides.insert(overrides.end(), settings.begin(), settings.end());
     Simulation sim(buildSetup(test::loadConfig("jelly.json", overrides), test::backend()));
     sim.initialize();
-    Landing r{"", 0.0, 1e30, 0.0, 0};
+    Landing r{"", 0.0, 1e30, 0.0, sim.energy().total(), 0};
     try {
         sim.advanceTo(end);
     } catch (const std::exception& e) {
@@ -361,10 +362,11 @@ Landing flatLanding(const std::vector<std::string>& settings) {
 
 TEST_CASE("an elastic cube landing flat on the fit keeps its particles apart with the hourglass damping",
           "[validation][solid]") {
-    // 2026-12-21, CPU: without the damping the particles pair up after the impact (18.8 % within
-    // 0.75 spacings, 4.7 % within 0.5, over a floor of 0.1 m) until, over the scene's floor, the
-    // density explodes at the cube's centre at 32 ms; on `sph` 4.4 % (the closest 0.56
-    // spacings); with the damping none, the closest 0.89. About 40 s on 2 threads.
+    // 2026-12-21, CPU: without the damping (and the stiffness) the particles pair up after the
+    // impact (18.8 % within 0.75 spacings, 4.7 % within 0.5, over a floor of 0.1 m) until, over
+    // the scene's floor, the density explodes at the cube's centre at 32 ms; on `sph` 4.4 % (the
+    // closest 0.56 spacings); with the damping none, the closest 0.89 (0.93 with the stiffness
+    // too, the default). About 40 s on 2 threads.
     const Landing damped = flatLanding({}), undamped = flatLanding({"materials.elastic_jelly.hourglass_control=0",
                                                                    "materials.elastic_jelly.hourglass_stiffness=0"}),
                   sph = flatLanding({"materials.elastic_jelly.stress_operators=sph"});
@@ -379,9 +381,11 @@ TEST_CASE("an elastic cube landing flat on the fit keeps its particles apart wit
     CHECK((!undamped.stopped.empty() || undamped.paired > 0.05));
     CHECK(damped.paired == 0.0);
     CHECK(damped.closest > 0.75);
-    // It keeps the bounce: its energy within 5 % of `sph`'s (1.6 % measured over the small
-    // floor), at no more than 1.5 times its steps.
-    CHECK(std::fabs(damped.energy / sph.energy - 1.0) < 0.05);
+    // It keeps the bounce: it gains no energy and loses no more than 5 % beyond `sph`'s loss
+    // (it keeps 6 % more than `sph` with the stiffness, which takes less out than the
+    // damping alone, 2 % less), at no more than 1.5 times its steps.
+    CHECK(damped.energy < damped.initialEnergy);
+    CHECK(damped.energy > 0.95 * sph.energy);
     CHECK(damped.steps <= 1.5 * sph.steps);
 }
 

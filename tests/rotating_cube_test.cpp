@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <optional>
 
 #include <Eigen/Dense>
 
@@ -41,9 +40,9 @@ std::ostream& operator<<(std::ostream& out, const CubeState& s) {
                << " Pa";
 }
 
-/// `hourglassControl`: the material's hourglass_control, or its default where none is given.
+/// `hourglassControl`: false turns the fit's hourglass damping and stiffness off.
 SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, double cfl = 0.4,
-                    std::optional<double> hourglassControl = std::nullopt) {
+                    bool hourglassControl = true) {
     const auto start = std::chrono::steady_clock::now();
     nlohmann::json j = nlohmann::json::parse(R"({
       "name": "rotating_cube",
@@ -54,7 +53,10 @@ SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, dou
     j["sources"][0]["angular_velocity"] = {0.0, 0.0, omega};
     j["simulation"]["particle_spacing"] = dx;
     j["simulation"]["cfl"] = cfl;
-    if (hourglassControl) j["materials"]["cube"]["hourglass_control"] = *hourglassControl;
+    if (!hourglassControl) {
+        j["materials"]["cube"]["hourglass_control"] = 0;
+        j["materials"]["cube"]["hourglass_stiffness"] = 0;
+    }
     SimulationSetup setup = buildSetup(parseScene(j), Backend::Cpu);
     for (SolidMaterial& s : setup.solids) s.jaumann = jaumann ? 1 : 0;
     Simulation sim(setup);
@@ -132,10 +134,12 @@ TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Ja
     // rho omega^2 a^2 = 1000 * (4 pi)^2 * 0.05^2 = 395 Pa, strain about 4 % (E = 10 kPa).
     const double omega = 4.0 * 3.14159265358979;
     const int turns = test::ciOrFull(3, 6);
-    // Both without the fit's hourglass damping, which also damps the stress that the missing
-    // rotation term leaves (to 0.9 times its value after the first turn, from 3.1 times, CI-sized).
-    const SpinRecord with = spinCube(true, omega, turns, 0.01, 0.4, 0.0),
-                     without = spinCube(false, omega, turns, 0.01, 0.4, 0.0);
+    // Both without the fit's hourglass control, which also holds the shape and damps the stress
+    // that the missing rotation term leaves (with the damping alone, to 0.9 times its value
+    // after the first turn, from 3.1 times, CI-sized; with the stiffness too, 0.67 times, and
+    // the corners 0.29 spacings off against 0.27 with the Jaumann rate).
+    const SpinRecord with = spinCube(true, omega, turns, 0.01, 0.4, false),
+                     without = spinCube(false, omega, turns, 0.01, 0.4, false);
     MMSIM_MEASURED("after " << turns << " turns, with Jaumann: " << with.atEnd << " (" << with.afterFirstTurn.meanJ2
                             << " Pa after the first); without: " << without.atEnd << " ("
                             << without.afterFirstTurn.meanJ2 << " Pa after the first)");
