@@ -451,15 +451,12 @@ struct RestGradientArgs {
 /// F_i = dx/dX, the weighted least-squares affine map x = c + F X over the particle's own body,
 /// itself included, with weights V_j W_ij: F = S_xX S_XX^-1 with the covariances S of the
 /// members' offsets from their weighted means. Exact for every affine map, and for a quadratic
-/// one where the neighbourhood is symmetric (the even terms do not tilt the fit). The fit's
-/// gradient (computeSolidOperator) takes each neighbour's offset from the particle itself, so
-/// at an edge it reads a particle pushed into the body partly as the body's deformation, and
-/// springs measured from it held the lowest edge of a landing jelly squeezed at 0.4 spacings;
-/// here the particle's own position is one member of the fit's centre. Read afresh each step
-/// from where the particles are, F does not drift (integrated as dF/dt = L F, its errors
-/// stayed, and the springs pushed a surface on after them). Where the rest neighbourhood is
-/// degenerate or det F is outside [0.1, 10] (a fold), F is zero and the particle takes no
-/// stiffness.
+/// one where the neighbourhood is symmetric (the even terms do not tilt the fit). With the
+/// particle as one member of the fit's centre, not its origin (as in computeSolidOperator), a
+/// particle pushed into the body at an edge is not read as the body's deformation; read afresh
+/// each step, F does not drift (README, Solids, has what either did to a landing jelly). Where
+/// the rest neighbourhood is degenerate or det F is outside [0.1, 10] (a fold), F is zero and
+/// the particle takes no stiffness.
 MM_INLINE void computeRestGradient(int i, const RestGradientArgs& a) {
     const uint32_t mi = a.material[i];
     const SolidMaterial& m = a.solids[mi];

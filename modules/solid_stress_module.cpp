@@ -83,6 +83,7 @@ void SolidStressModule::computeState(StepContext& ctx) {
                        p.get<Mat3>(field::solidVelocityGradient), p.find<float>(field::phase), p.get<SymTensor>(field::stress),
                        ctx.dt};
     parallelFor(ctx.backend, "solid_stress_update", n, MM_DEVICE_LAMBDA(int i) { updateDeviatoricStress(i, u); });
+
     const SolidMaterial* solids = solids_.data();
     const uint32_t* material = u.material;
     const SymTensor* stress = u.stress;
