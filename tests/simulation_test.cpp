@@ -85,8 +85,9 @@ TEST_CASE("a step bound from a module is counted under its name", "[unit][solver
 
 TEST_CASE("a body on the quadratic fit takes at most 1.5 times the steps of the sph operators", "[unit][solver][solid]") {
     // The fit's wave bound 5 cfl / (c_P gain / h), its gain capped at 7.5 (a lattice's edges),
-    // against the sound speed's cfl h / c_P that sets the step on `sph`.
-    auto firstStep = [](const char* operators) {
+    // against the sound speed's cfl h / c_P that sets the step on `sph`; without the hourglass
+    // stiffness, which adds its springs' rate.
+    auto firstStep = [](const char* operators, double stiffness = 0.0) {
         json j = json::parse(R"({
           "name": "block",
           "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
@@ -95,6 +96,7 @@ TEST_CASE("a body on the quadratic fit takes at most 1.5 times the steps of the 
           "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "material": "jelly"}]
         })");
         j["materials"]["jelly"]["stress_operators"] = operators;
+        j["materials"]["jelly"]["hourglass_stiffness"] = stiffness;
         Simulation sim(buildSetup(parseScene(j), Backend::Cpu));
         sim.initialize();
         const float dt = sim.chooseTimeStep();
@@ -106,6 +108,11 @@ TEST_CASE("a body on the quadratic fit takes at most 1.5 times the steps of the 
     CHECK(sphBound == "cfl");
     CHECK(sph / fit <= 1.5f * (1.0f + 1e-4f));
     CHECK(sph / fit > 1.4f);  // the edges reach the cap
+    // The hourglass stiffness's springs (its default 0.5) add to the fastest rate: 0.7 % at the
+    // corners, where the cap binds.
+    const float stiff = firstStep("quadratic_fit", 0.5).first;
+    CHECK(sph / stiff > sph / fit);
+    CHECK(sph / stiff <= 1.5f * 1.02f);
 }
 
 TEST_CASE("colliding blocks conserve linear momentum", "[unit][solver]") {
