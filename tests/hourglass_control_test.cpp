@@ -35,26 +35,22 @@ struct Damped {
 
 constexpr float kXi = 0.3f, kWaveSpeed = 1.0f;
 
-/// The damping of an elastic block of n^3 particles (xi = 0.3, wave speed 1 m/s, no stress) for
-/// the velocities velocityAt(x): its pair term alone, and with its stress through the adjoint.
-template <typename Field>
-Damped dampingOf(int n, Field velocityAt) {
+/// The points of an n^3 lattice at kSpacing from the origin.
+std::vector<Vec3> latticePoints(int n) {
     std::vector<Vec3> points;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
             for (int k = 0; k < n; ++k) points.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
-    const int count = int(points.size());
-    ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
-    NeighbourGrid grid(Backend::Cpu, Vec3{-0.1f, -0.1f, -0.1f}, Vec3{0.2f, 0.2f, 0.2f}, kH);
-    grid.sortAndBuild(store);
-    Damped out;
-    Vec3* x = store.get<Vec3>(field::position);
-    Vec3* v = store.get<Vec3>(field::velocity);
+    return points;
+}
+
+/// Every particle of the store at rest density and mass, of material 0: an elastic body on the
+/// fit, wave speed 1 m/s, no stress, its hourglass control off until a test sets it.
+SolidMaterial fillElasticBlock(ParticleStore& store) {
     float* mass = store.get<float>(field::mass);
     float* density = store.get<float>(field::density);
     uint32_t* material = store.get<uint32_t>(field::material);
-    for (int i = 0; i < count; ++i) {
-        v[i] = velocityAt(x[i]);
+    for (int i = 0; i < store.size(); ++i) {
         mass[i] = kMass;
         density[i] = 1000.0f;
         material[i] = 0;
@@ -63,6 +59,26 @@ Damped dampingOf(int n, Field velocityAt) {
     solid.model = SolidModel::Elastic;
     solid.quadraticFit = 1;
     solid.waveSpeed = kWaveSpeed;
+    return solid;
+}
+
+/// The damping of an elastic block of n^3 particles (xi = 0.3, wave speed 1 m/s, no stress) for
+/// the velocities velocityAt(x): its pair term alone, and with its stress through the adjoint.
+template <typename Field>
+Damped dampingOf(int n, Field velocityAt) {
+    const std::vector<Vec3> points = latticePoints(n);
+    const int count = int(points.size());
+    ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
+    NeighbourGrid grid(Backend::Cpu, Vec3{-0.1f, -0.1f, -0.1f}, Vec3{0.2f, 0.2f, 0.2f}, kH);
+    grid.sortAndBuild(store);
+    Damped out;
+    Vec3* x = store.get<Vec3>(field::position);
+    Vec3* v = store.get<Vec3>(field::velocity);
+    const float* mass = store.get<float>(field::mass);
+    const float* density = store.get<float>(field::density);
+    const uint32_t* material = store.get<uint32_t>(field::material);
+    for (int i = 0; i < count; ++i) v[i] = velocityAt(x[i]);
+    SolidMaterial solid = fillElasticBlock(store);
     solid.hourglassControl = kXi;
     const std::size_t size = std::size_t(count);
     std::vector<SymTensor> stress(size, SymTensor{}), artificial(size, SymTensor{});
@@ -188,13 +204,9 @@ struct Stiffened {
 /// carried to x = place(X) + offset(X).
 template <typename Place, typename Offset>
 Stiffened stiffnessOf(int n, Place place, Offset offset) {
-    std::vector<Vec3> rest, points;
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k) {
-                rest.push_back(kSpacing * Vec3{float(i), float(j), float(k)});
-                points.push_back(place(rest.back()) + offset(rest.back()));
-            }
+    const std::vector<Vec3> rest = latticePoints(n);
+    std::vector<Vec3> points;
+    for (const Vec3& X : rest) points.push_back(place(X) + offset(X));
     const int count = int(points.size());
     const std::size_t size = std::size_t(count);
     ParticleStore store = test::storeOfPoints(Backend::Cpu, points);
@@ -203,22 +215,16 @@ Stiffened stiffnessOf(int n, Place place, Offset offset) {
     Vec3* x = store.get<Vec3>(field::position);
     Vec3* v = store.get<Vec3>(field::velocity);
     const uint32_t* id = store.get<uint32_t>(field::id);
-    float* mass = store.get<float>(field::mass);
-    float* density = store.get<float>(field::density);
-    uint32_t* material = store.get<uint32_t>(field::material);
+    const float* mass = store.get<float>(field::mass);
+    const float* density = store.get<float>(field::density);
+    const uint32_t* material = store.get<uint32_t>(field::material);
     Stiffened out;
     out.reference.resize(size);
     for (int i = 0; i < count; ++i) {
         v[i] = Vec3{0.0f, 0.0f, 0.0f};
-        mass[i] = kMass;
-        density[i] = 1000.0f;
-        material[i] = 0;
         out.reference[std::size_t(i)] = rest[id[i]];
     }
-    SolidMaterial solid{};
-    solid.model = SolidModel::Elastic;
-    solid.quadraticFit = 1;
-    solid.waveSpeed = kWaveSpeed;
+    SolidMaterial solid = fillElasticBlock(store);
     solid.shearModulus = kShearModulus;
     solid.hourglassStiffness = kStiffness;
     std::vector<SymTensor> stress(size, SymTensor{});
