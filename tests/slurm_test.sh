@@ -75,13 +75,17 @@ KillWait=10
 NodeName=$node NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN$([ $gpu -eq 1 ] && echo " Gres=gpu:${#gpus[@]}")
 PartitionName=local Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
-if [ $gpu -eq 1 ]; then   # gres.conf is read from slurm.conf's folder
+# No cgroup is used (linuxproc, task/none), but slurmd loads a cgroup plugin at start; autodetect
+# picks cgroup/v2 inside containers, whose init fails on a read-only or delegated hierarchy, and
+# v1's init needs no hierarchy (cgroup.conf, like gres.conf, is read from slurm.conf's folder).
+echo "CgroupPlugin=cgroup/v1" >"$work/cgroup.conf"
+if [ $gpu -eq 1 ]; then
   echo "GresTypes=gpu" >>"$work/slurm.conf"
   for f in "${gpus[@]}"; do echo "Name=gpu File=$f"; done >"$work/gres.conf"
 fi
 export SLURM_CONF=$work/slurm.conf
 slurmctld -c -f "$SLURM_CONF" || skip "slurmctld did not start: $(tail -2 "$work/slurmctld.log" 2>/dev/null)"
-slurmd -f "$SLURM_CONF" -N "$node" || skip "slurmd did not start: $(tail -2 "$work/slurmd.log" 2>/dev/null)"
+slurmd -f "$SLURM_CONF" -N "$node" || skip "slurmd did not start: $(tail -5 "$work/slurmd.log" 2>/dev/null)"
 for _ in $(seq 30); do [ "$(sinfo -h -o %T 2>/dev/null)" = idle ] && break; sleep 1; done
 [ "$(sinfo -h -o %T 2>/dev/null)" = idle ] || skip "the node did not come up: $(tail -2 "$work/slurmd.log")"
 ok "slurm up on $node, port $port"
