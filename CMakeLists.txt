@@ -58,6 +58,7 @@ set(DEVICE_SOURCES
 )
 set(HOST_SOURCES
   solver/backend_cpu.cpp
+  solver/pass_timing.cpp
   solver/parameters.cpp
   solver/material_constants.cpp
   solver/energy.cpp

@@ -211,10 +211,10 @@ int cmdInfo(const std::string& path, bool asJson) {
     return 0;
 }
 
-int cmdBench(const CommonOptions& o, int steps, int warmup, bool asJson) {
+int cmdBench(const CommonOptions& o, int steps, int warmup, bool asJson, bool passes) {
     const Scene scene = loadScene(o.scenePath, o.overrides, o.wedge);
     const Backend backend = resolveBackend(o.backend);
-    const BenchResult b = benchScene(scene, backend, steps, warmup);
+    const BenchResult b = benchScene(scene, backend, steps, warmup, passes);
     nlohmann::json r{{"scene", scene.name},
                      {"backend", backendName(backend)},
                      {"device", deviceName(backend)},
@@ -223,12 +223,24 @@ int cmdBench(const CommonOptions& o, int steps, int warmup, bool asJson) {
                      {"steps", b.steps},
                      {"ms_per_step", b.msPerStep},
                      {"particle_steps_per_s", b.particleStepsPerSecond}};
+    if (passes) {
+        nlohmann::json p = nlohmann::json::array();  // in launch order
+        for (const auto& [name, ms] : b.passMsPerStep) p.push_back({{"pass", name}, {"ms_per_step", ms}});
+        r["passes"] = p;
+    }
     if (asJson)
         std::cout << r.dump() << std::endl;
     else
         std::printf("%s  %s  %d particles (+%d boundary)  %.3f ms/step  %.3g particle-steps/s  [%s]\n",
                     scene.name.c_str(), backendName(backend), b.particles, b.boundaryParticles, b.msPerStep,
                     b.particleStepsPerSecond, deviceName(backend).c_str());
+    if (passes && !asJson) {
+        double sum = 0.0;
+        for (const auto& pass : b.passMsPerStep) sum += pass.second;
+        std::printf("passes, each launch synchronised (%.3f ms/step in all):\n", sum);
+        for (const auto& [name, ms] : b.passMsPerStep)
+            std::printf("  %-32s %8.4f ms/step  %5.1f %%\n", name.c_str(), ms, 100.0 * ms / sum);
+    }
     return 0;
 }
 
@@ -265,12 +277,13 @@ int main(int argc, char** argv) {
     addCommon(check, checkOpts);
 
     int benchSteps = 200, benchWarmup = 20;
-    bool benchJson = false;
+    bool benchJson = false, benchPasses = false;
     CLI::App* bench = app.add_subcommand("bench", "time solver steps of a scene (no output files)");
     addCommon(bench, benchOpts);
     bench->add_option("--steps", benchSteps, "timed steps")->check(CLI::PositiveNumber);
     bench->add_option("--warmup", benchWarmup, "untimed steps first")->check(CLI::NonNegativeNumber);
     bench->add_flag("--json", benchJson, "one JSON line on stdout");
+    bench->add_flag("--passes", benchPasses, "then as many steps again with each pass timed (synchronised)");
 
     std::string keysUpdate;
     CLI::App* keys = app.add_subcommand("keys", "print the scene keys each module declares (configs/README.md's tables)");
@@ -308,7 +321,7 @@ int main(int argc, char** argv) {
         if (*keys) return cmdKeys(keysUpdate);
         if (*bench) {
             setCpuThreads(benchOpts.threads);
-            return cmdBench(benchOpts, benchSteps, benchWarmup, benchJson);
+            return cmdBench(benchOpts, benchSteps, benchWarmup, benchJson, benchPasses);
         }
     } catch (const Error& e) {
         // Scene errors found after parsing (sampling) name the file too, as parse errors do.

@@ -17,6 +17,7 @@
 #include "solver/backend.h"
 #include "solver/backend_cuda.h"
 #include "solver/errors.h"
+#include "solver/pass_timing.h"
 
 namespace mmsim {
 
@@ -134,6 +135,7 @@ void synchronize(Backend b) {
 
 void sortPairs(Backend b, uint32_t* keys, uint32_t* values, int n) {
     if (n <= 1) return;
+    const detail::PassClock clock(b, "sort");
     if (b == Backend::Cuda)
         cuda::sortPairs(keys, values, n);
     else
@@ -142,6 +144,7 @@ void sortPairs(Backend b, uint32_t* keys, uint32_t* values, int n) {
 
 float reduceMax(Backend b, const float* data, int n) {
     if (n <= 0) return -std::numeric_limits<float>::infinity();
+    const detail::PassClock clock(b, "reduce_max");
     if (b == Backend::Cuda) return cuda::reduceMax(data, n);
     float m = -std::numeric_limits<float>::infinity();
     bool nan = false;

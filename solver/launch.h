@@ -5,6 +5,7 @@
 // instantiated for each f; with g++ the CUDA branch reports that the build has no CUDA.
 // f must capture by value only (device pointers and POD parameter structs; never `this`).
 #include "solver/backend.h"
+#include "solver/pass_timing.h"
 
 namespace mmsim {
 
@@ -21,6 +22,7 @@ __global__ void parallelForKernel(int n, F f) {
 template <class F>
 void parallelFor(Backend backend, const char* name, int n, F f) {
     if (n <= 0) return;
+    const detail::PassClock clock(backend, name);
     if (backend == Backend::Cuda) {
 #if defined(__CUDACC__)
         constexpr int block = 256;

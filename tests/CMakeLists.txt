@@ -26,6 +26,7 @@ add_executable(mmsim_tests
   scene_keys_test.cpp
   cost_estimate_test.cpp
   energy_test.cpp
+  pass_timing_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)
