@@ -68,7 +68,9 @@ void SolidStressModule::computeKinematics(StepContext& ctx) {
                         spacing_, ctx.kernel,
                         anyQuadraticFit_ ? rows_.data() : nullptr, p.get<Mat3>(field::solidVelocityGradient),
                         anyQuadraticFit_ ? waveRate_.data() : nullptr};
-    parallelFor(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
+    // At 192 registers one block an SM; two hold twice the threads despite the spills (BENCHMARKS.md,
+    // Launch bounds).
+    parallelFor<2>(ctx.backend, "solid_operator", n, MM_DEVICE_LAMBDA(int i) { computeSolidOperator(i, g); });
     if (anyHourglassStiffness_) {
         RestGradientArgs r{g.position, p.get<Vec3>(field::referencePosition), g.mass, g.density, g.material, g.solids,
                            ctx.grid, ctx.kernel, restGradient_.data()};
@@ -122,7 +124,8 @@ void SolidStressModule::addForces(StepContext& ctx) {
                      ctx.kernel,
                      1.0f / kernelW(ctx.kernel, spacing_), p.get<Vec3>(field::velocity), ctx.dt,
                      p.get<Vec3>(field::acceleration), anyArtificialStress_ ? artificialRate_.data() : nullptr};
-    parallelFor(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
+    // 95 registers to 80, with a few spills: three blocks an SM instead of two (BENCHMARKS.md, Launch bounds).
+    parallelFor<3>(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
 }
 
 Module::StepBound SolidStressModule::maxTimeStep(const StepContext& ctx) const {

@@ -22,7 +22,8 @@ void WcsphModule::computeState(StepContext& ctx) {
                          mixtureIn(p), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
                          p.find<Mat3>(field::solidVelocityGradient),
                          newRate_.data()};
-    parallelFor(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
+    // 72 registers to 64, without spills: four blocks an SM instead of three (BENCHMARKS.md, Launch bounds).
+    parallelFor<4>(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
 
     float* density = p.get<float>(field::density);
     const float* newRate = newRate_.data();
