@@ -52,8 +52,10 @@ double maxDifference(const Simulation& a, const Simulation& b, const char* name,
 
 /// Steps a scene on both backends with the CPU's time steps and compares them (see the top).
 /// The first step's accelerations agree to 1e-4 of the largest, or of `accelerationFloor` in a
-/// scene at rest, whose sums cancel to their rounding.
-void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu, double accelerationFloor = 0.0) {
+/// scene at rest, whose sums cancel to their rounding; stresses to 1 % of the largest, or of
+/// `stressFloor` in a body in free fall, whose stress is rounding too.
+void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu, double accelerationFloor = 0.0,
+                 double stressFloor = 0.0) {
     const double dx = scene.simulation.particleSpacing;
     cpu.initialize();
     gpu.initialize();
@@ -87,7 +89,7 @@ void checkParity(const Scene& scene, int steps, Simulation& cpu, Simulation& gpu
         double sScale = 0.0;
         const double ds = maxDifference(cpu, gpu, field::stress, &sScale);
         WARN("stress: max difference " << ds << " Pa of " << sScale << " Pa");
-        CHECK(ds <= 1e-2 * sScale);
+        CHECK(ds <= 1e-2 * std::max(sScale, stressFloor));
     }
 }
 
@@ -99,7 +101,10 @@ void checkJellyParity(std::vector<std::string> overrides) {
     overrides.push_back("simulation.particle_spacing=0.008");
     const Scene scene = test::loadConfig("jelly.json", overrides);
     Simulation cpu(buildSetup(scene, Backend::Cpu)), gpu(buildSetup(scene, Backend::Cuda));
-    checkParity(scene, 700, cpu, gpu);
+    // In free fall the fit's stresses are rounding, some 1e-6 of E (0.2 Pa on an H100, where
+    // `sph`'s stay 0): held to the stress of the bodies' weight that the floor will hold,
+    // rho g L = 1000 kg/m^3 x 9.81 m/s^2 x 0.1 m.
+    checkParity(scene, 700, cpu, gpu, 0.0, 1000.0 * 9.81 * 0.1);
     while (cpu.time() < 0.24) {
         const float dt = cpu.chooseTimeStep();
         cpu.step(dt);
