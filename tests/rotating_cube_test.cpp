@@ -57,7 +57,7 @@ SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, dou
         j["materials"]["cube"]["hourglass_control"] = 0;
         j["materials"]["cube"]["hourglass_stiffness"] = 0;
     }
-    SimulationSetup setup = buildSetup(parseScene(j), Backend::Cpu);
+    SimulationSetup setup = buildSetup(parseScene(j), test::backend());
     for (SolidMaterial& s : setup.solids) s.jaumann = jaumann ? 1 : 0;
     Simulation sim(setup);
     sim.initialize();
