@@ -2,7 +2,7 @@
 # Command-line behaviour: exit codes a farm acts on, one-line messages naming the key or file,
 # check writes nothing, run writes frames 0..frames, --frames writes only its range, the XDMF
 # index names every frame on disk, a write that fails (file-size limit) is exit 74 and leaves
-# every finished file whole, `mmsim info` reads what run wrote.
+# every finished file whole, `mmsim info` reads what run wrote, `mmsim bench --passes` names its passes.
 # Usage: cli_test.sh path/to/mmsim source_dir
 set -u
 mmsim=$1
@@ -103,6 +103,8 @@ expect 0 "info on a cache folder" -- "$mmsim" info "$work/run" --json
 grep -q '"active_voxels"' "$work/stdout" || { echo "FAIL: info --json lists no grids"; failures=$((failures + 1)); }
 expect 0 "info on a frame" -- "$mmsim" info "$work/run/small.0003.h5"
 grep -q "125 particles" "$work/stdout" || { echo "FAIL: info does not count the particles"; failures=$((failures + 1)); }
+expect 0 "bench with its passes" -- "$mmsim" bench "$work/small.json" --steps 2 --warmup 0 --passes --json --backend cpu
+grep -q '"pass":"wcsph_forces"' "$work/stdout" || { echo "FAIL: bench --passes does not time the force pass"; failures=$((failures + 1)); }
 expect 66 "info on a missing path" -- "$mmsim" info "$work/nothing.h5"
 
 expect 65 "a field the scene does not have" -- "$mmsim" check "$work/small.json" --set 'output.particle_fields=["stress"]'
