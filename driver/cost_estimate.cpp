@@ -33,8 +33,11 @@ CostEstimate estimateCost(Simulation& sim, Backend backend, double fps, int fram
     e.steps = std::sqrt(e.fewestSteps * e.mostSteps);
     double perParticle = 0.0;  // s per particle-step
     const bool gpu = backend == Backend::Cuda;
-    for (const Simulation::ActiveModule& m : sim.modules())
-        perParticle += gpu ? 1e-9 * m.spec->cost.gpuNanoseconds : 1e-6 * m.spec->cost.cpuThreadMicroseconds;
+    for (const Simulation::ActiveModule& m : sim.modules()) {
+        const StepCost extra = m.module->extraCost();
+        perParticle += gpu ? 1e-9 * (m.spec->cost.gpuNanoseconds + extra.gpuNanoseconds)
+                           : 1e-6 * (m.spec->cost.cpuThreadMicroseconds + extra.cpuThreadMicroseconds);
+    }
     perParticle *= std::pow(sim.kernel().H / (kCostSupportSpacings * sim.particleSpacing()), 3.0);
     const double n = double(sim.particles().size());
     e.secondsPerStep = gpu ? std::max(kGpuStepFloorSeconds, perParticle * n) : perParticle * n / cpuThreadCount();

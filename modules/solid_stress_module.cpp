@@ -39,6 +39,16 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
     for (uint32_t m : particleMaterials) present[m] = true;
     for (std::size_t m = 0; m < solids.size(); ++m)
         if (present[m]) presentSolids_.push_back(solids[m]);
+    std::size_t onFit = 0;
+    for (uint32_t m : particleMaterials) onFit += solids[m].model != SolidModel::None && solids[m].quadraticFit;
+    if (!particleMaterials.empty()) fitShare_ = double(onFit) / double(particleMaterials.size());
+}
+
+StepCost SolidStressModule::extraCost() const {
+    // A particle on the fit with its hourglass passes, over one on `sph`: the jelly at 8 mm on
+    // one CPU thread, and at 4 mm on an H100 and an H200 (BENCHMARKS.md, Cost before the run).
+    const StepCost perFitParticle{5.7, 40};
+    return {fitShare_ * perFitParticle.cpuThreadMicroseconds, fitShare_ * perFitParticle.gpuNanoseconds};
 }
 
 std::size_t SolidStressModule::scratchBytesPerParticle() const {

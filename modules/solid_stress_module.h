@@ -34,10 +34,13 @@ public:
     /// The artificial stress's bound with a pair closed to one point.
     StepBound smallestTimeStep(const KernelParams& kernel) const override;
     std::size_t scratchBytesPerParticle() const override;
+    /// The quadratic fit and its hourglass passes, on the share of particles that take them.
+    StepCost extraCost() const override;
 
 private:
     DeviceArray<SolidMaterial> solids_;
     std::vector<SolidMaterial> presentSolids_;  // those some particle has, for smallestTimeStep
+    double fitShare_ = 0.0;  // of all particles, those whose material takes the quadratic fit
     bool anyQuadraticFit_;  // rows_ and waveRate_ exist only for the fit
     bool anyArtificialStress_;  // artificialRate_ exists only with it
     bool anyHourglassControl_;  // hourglassStress_ exists only with it (damping or stiffness)

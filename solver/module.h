@@ -46,6 +46,13 @@ struct StepContext {
     float dt;
 };
 
+/// What one particle-step costs, for the estimate `mmsim check` prints (measured on the
+/// paper's scenes: BENCHMARKS.md, "Cost before the run").
+struct StepCost {
+    double cpuThreadMicroseconds = 0.0;  // on one CPU thread (the work splits over threads)
+    double gpuNanoseconds = 0.0;         // on an H100
+};
+
 class Module {
 public:
     struct StepBound {
@@ -71,6 +78,9 @@ public:
     virtual void diffuse(StepContext&, float /*dt*/) {}
     /// Bytes per particle of the arrays the module keeps for itself within a step.
     virtual std::size_t scratchBytesPerParticle() const { return 0; }
+    /// What this scene's options add to ModuleSpec::cost, averaged over all particles (the
+    /// solids' quadratic fit, on the share of particles that take it).
+    virtual StepCost extraCost() const { return {}; }
 };
 
 /// The stable step of explicit SPH diffusion at diffusivity D (m^2/s): 0.1 h^2 / D, h = H / 2;
@@ -115,12 +125,9 @@ struct ModuleSpec {
     /// scene reader refuses a scene without them, naming their keys.
     std::vector<std::string> requires;
     std::vector<GridSpec> grids;
-    /// What one particle-step of this module costs, for the estimate `mmsim check` prints
-    /// (measured on the paper's scenes: BENCHMARKS.md, "Cost before the run").
-    struct StepCost {
-        double cpuThreadMicroseconds = 0.0;  // on one CPU thread (the work splits over threads)
-        double gpuNanoseconds = 0.0;         // on an H100
-    } cost;
+    /// What one particle-step of this module costs with its default options (Module::extraCost
+    /// adds what a scene's options do).
+    StepCost cost;
     /// Rules between a material's keys ("dilatancy_angle must not exceed friction_angle");
     /// throws a scene error naming the key under `path`.
     std::function<void(const std::string& kind, const ParameterValues&, const std::string& path)> checkMaterial;

@@ -71,3 +71,31 @@ TEST_CASE("with artificial stress the estimate spans the initial step and the st
     CHECK(sim.stats().steps >= e.fewestSteps);
     CHECK(sim.stats().steps <= e.mostSteps);
 }
+
+TEST_CASE("the estimate adds the fit's cost on the share of particles that take it", "[unit][cost]") {
+    // Two equal blocks of one elastic material, then with one of them on the fit: the cost of a
+    // particle-step rises by half of what a particle on the fit adds (5.7 us on one CPU thread;
+    // on the GPU these 2,662 particles cost its launches' floor either way).
+    auto scene = [](const char* second) {
+        nlohmann::json j = nlohmann::json::parse(R"({
+          "name": "two_blocks",
+          "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+          "materials": {"a": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3,
+                              "stress_operators": "sph"},
+                        "b": {"kind": "elastic", "density": 1000, "youngs_modulus": 2e5, "poisson_ratio": 0.3}},
+          "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.1, 0.1, 0.1], "material": "a"},
+                      {"shape": "box", "min": [0.2, 0, 0], "max": [0.3, 0.1, 0.1], "material": "b"}]
+        })");
+        j["materials"]["b"]["stress_operators"] = second;
+        return parseScene(j);
+    };
+    Simulation sph(buildSetup(scene("sph"), Backend::Cpu)), half(buildSetup(scene("quadratic_fit"), Backend::Cpu));
+    sph.initialize();
+    half.initialize();
+    REQUIRE(sph.particles().size() == half.particles().size());
+    const double n = sph.particles().size();
+    const double perThread = double(cpuThreadCount()) / n;
+    const double perParticleSph = estimateCost(sph, Backend::Cpu, 100, 1).secondsPerStep * perThread;
+    const double perParticleHalf = estimateCost(half, Backend::Cpu, 100, 1).secondsPerStep * perThread;
+    CHECK(perParticleHalf - perParticleSph == Approx(0.5 * 5.7e-6).epsilon(1e-6));
+}
