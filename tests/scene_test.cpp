@@ -241,15 +241,21 @@ TEST_CASE("each shipped scene runs only the modules it uses", "[unit][scene]") {
         INFO(config);
         CHECK(names == modules);
         // wcsph 4 B, solid_stress 84 B, 4 B more where a solid has artificial stress (its time
-        // step's rate) and 116 B where one is on the quadratic fit (its rows and wave rate), heat
-        // and phase_change 12 B each (state, rate or Laplacian, and the Laplacian's scale).
-        const bool artificial = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
-            return m.model != SolidModel::None && m.artificialStress > 0.0f;
+        // step's rate) and 116 B where one is on the quadratic fit (its rows and wave rate), 36 B
+        // where a fit has hourglass control (its stress) and 48 B more with the stiffness (the
+        // rest position and F), heat and phase_change 12 B each (state, rate or Laplacian, and
+        // the Laplacian's scale).
+        auto any = [&](auto rule) {
+            return std::any_of(setup.solids.begin(), setup.solids.end(),
+                               [&](const SolidMaterial& m) { return m.model != SolidModel::None && rule(m); });
+        };
+        const bool artificial = any([](const SolidMaterial& m) { return m.artificialStress > 0.0f; });
+        const bool fit = any([](const SolidMaterial& m) { return m.quadraticFit != 0; });
+        const bool hourglass = any([](const SolidMaterial& m) {
+            return m.quadraticFit && (m.hourglassControl > 0.0f || m.hourglassStiffness > 0.0f);
         });
-        const bool fit = std::any_of(setup.solids.begin(), setup.solids.end(), [](const SolidMaterial& m) {
-            return m.model != SolidModel::None && m.quadraticFit;
-        });
+        const bool stiffness = any([](const SolidMaterial& m) { return m.quadraticFit && m.hourglassStiffness > 0.0f; });
         CHECK(bytes == (modules.size() == 1 ? 4u : modules.size() == 2 ? 88u : 112u) + (artificial ? 4u : 0u) +
-                           (fit ? 116u : 0u));
+                           (fit ? 116u : 0u) + (hourglass ? 36u : 0u) + (stiffness ? 48u : 0u));
     }
 }
