@@ -36,11 +36,13 @@ SolidStressModule::SolidStressModule(Backend backend, const std::vector<SolidMat
       spacing_(particleSpacing), cfl_(cfl) {
     solids_.upload(solids);
     std::vector<bool> present(solids.size(), false);
-    for (uint32_t m : particleMaterials) present[m] = true;
+    std::size_t onFit = 0;
+    for (uint32_t m : particleMaterials) {
+        present[m] = true;
+        onFit += solids[m].model != SolidModel::None && solids[m].quadraticFit;
+    }
     for (std::size_t m = 0; m < solids.size(); ++m)
         if (present[m]) presentSolids_.push_back(solids[m]);
-    std::size_t onFit = 0;
-    for (uint32_t m : particleMaterials) onFit += solids[m].model != SolidModel::None && solids[m].quadraticFit;
     if (!particleMaterials.empty()) fitShare_ = double(onFit) / double(particleMaterials.size());
 }
 
