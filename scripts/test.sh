@@ -26,5 +26,5 @@ echo "tests: $(( $(date +%s) - start )) s wall"
 echo "slowest tests (s):"
 awk '/^[0-9]+\/[0-9]+ Testing: / { sub(/^[0-9]+\/[0-9]+ Testing: /, ""); name = $0 }
      /^Test time =/ { printf "%8.1f  %s\n", $4, name }' "$build/Testing/Temporary/LastTest.log" |
-  sort -rn | head -10
+  sort -rn | sed -n 1,10p   # sed reads to the end: head would leave sort to die of SIGPIPE
 exit "$status"
