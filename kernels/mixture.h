@@ -16,9 +16,23 @@ struct MixtureView {
     int count = 0;                         // M, the scene's materials
 };
 
+/// A scene without concentrations, known when the kernel is compiled: a neighbour loop
+/// instantiated with it leaves the mixing out, and with it the registers the mixing holds.
+struct PureMaterials {
+    static constexpr const float* concentration = nullptr;
+    static constexpr int count = 0;
+};
+
+/// The view a kernel compiled for mixtures (Mixed) or for pure materials mixes with.
+template <bool Mixed>
+MM_INLINE auto mixtureOf(const MixtureView& mix) {
+    if constexpr (Mixed) return mix;
+    else return PureMaterials{};
+}
+
 /// sum_m c_m,i property(materials[m]), or property(materials[material[i]]) without concentrations.
-template <class Material, class Property>
-MM_INLINE float mixedProperty(const MixtureView& mix, const uint32_t* material, const Material* materials, uint32_t i,
+template <class View, class Material, class Property>
+MM_INLINE float mixedProperty(const View& mix, const uint32_t* material, const Material* materials, uint32_t i,
                               Property property) {
     if (!mix.concentration) return property(materials[material[i]]);
     const float* c = mix.concentration + i * uint32_t(mix.count);

@@ -39,8 +39,9 @@ struct WcsphMaterial {
 
 /// Particle i's constants: its material's, or with concentrations (23) the mixtures of rest
 /// density, Tait stiffness, sound speed and viscosities, the rest its material's.
+template <class View>
 MM_INLINE WcsphMaterial wcsphMaterialAt(uint32_t i, const uint32_t* material, const WcsphMaterial* materials,
-                                        const MixtureView& mix) {
+                                        const View& mix) {
     WcsphMaterial m = materials[material[i]];
     if (!mix.concentration) return m;
     const float* c = mix.concentration + i * uint32_t(mix.count);
@@ -137,11 +138,14 @@ struct DensityRateArgs {
 /// (kernels/solid_operators.h) instead of the first sum, and so do its walls, which the fit
 /// holds: it is exact for the bending field, and the pressure force of these pairs is its
 /// adjoint.
+/// Mixed: compiled for a scene with concentrations (a.mixture), else for pure materials.
+template <bool Mixed>
 MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
+    const auto mixture = mixtureOf<Mixed>(a.mixture);
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
-    const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, a.mixture);
+    const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, mixture);
     const float ratioi = rhoi / mi.restDensity;
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
@@ -155,7 +159,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const bool samePair = a.material[j] == a.material[i];
         if (!(samePair && mi.quadraticFitPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
         const float ratioj =
-            rhoj / mixedProperty(a.mixture, a.material, a.materials, j, [](const WcsphMaterial& m) { return m.restDensity; });
+            rhoj / mixedProperty(mixture, a.material, a.materials, j, [](const WcsphMaterial& m) { return m.restDensity; });
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
         if (samePair)
@@ -233,12 +237,15 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// n = -sum_b V_b grad W_ib, and only where it presses: the push also has a tangential share,
 /// the walls standing in for the body's missing half of the pressure gradient (Adami et al.
 /// 2012), which is no normal load; where it resists the sliding it counts against the limit.
+/// Mixed: compiled for a scene with concentrations (a.mixture), else for pure materials.
+template <bool Mixed>
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
+    const auto mixture = mixtureOf<Mixed>(a.mixture);
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
     const float pi = a.pressure[i];
-    const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, a.mixture);
+    const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, mixture);
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
     const float pri = pi / (rhoi * rhoi);
@@ -249,7 +256,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         if (r2 == 0.0f) return;  // self
         const float r = sqrtf(r2);
         const Vec3 grad = kernelGradW(a.kernel, xij, r);
-        const WcsphMaterial mj = wcsphMaterialAt(j, a.material, a.materials, a.mixture);
+        const WcsphMaterial mj = wcsphMaterialAt(j, a.material, a.materials, mixture);
         const float rhoj = a.density[j];
         const Vec3 vij = vi - a.velocity[j];
         const float alpha = 0.5f * (mi.artificialViscosity + mj.artificialViscosity);

@@ -22,8 +22,13 @@ void WcsphModule::computeState(StepContext& ctx) {
                          mixtureIn(p), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
                          p.find<Mat3>(field::solidVelocityGradient),
                          newRate_.data()};
-    // 72 registers to 64, without spills: four blocks an SM instead of three (BENCHMARKS.md, Launch bounds).
-    parallelFor<4>(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate(i, rate); });
+    // Each loop is compiled twice, with the mixtures' blends (23) and without them for a scene of
+    // pure materials (BENCHMARKS.md, Where a step's time goes). The cap takes the mixed density
+    // rate from 72 registers to 64 without spills, four blocks an SM; the pure one needs 56.
+    if (rate.mixture.concentration)
+        parallelFor<4>(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate<true>(i, rate); });
+    else
+        parallelFor<4>(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate<false>(i, rate); });
 
     float* density = p.get<float>(field::density);
     const float* newRate = newRate_.data();
@@ -49,7 +54,10 @@ void WcsphModule::addForces(StepContext& ctx) {
                    p.get<float>(field::density), p.get<float>(field::pressure), p.get<uint32_t>(field::material),
                    materials_.data(), mixtureIn(p), p.find<float>(field::phase), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.dt,
                    p.get<Vec3>(field::acceleration)};
-    parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration(i, args); });
+    if (args.mixture.concentration)
+        parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration<true>(i, args); });
+    else
+        parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration<false>(i, args); });
 }
 
 Module::StepBound WcsphModule::maxTimeStep(const StepContext& ctx) const {
