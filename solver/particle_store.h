@@ -35,14 +35,14 @@ struct FieldSpec {
     bool scratch = false;
     /// The source key (particle fields) or boundary key (boundary fields) that gives each
     /// particle its initial value; empty: initialValue.
-    std::string initialKey;
+    std::string initialKey{};
     float initialValue = 0.0f;
     /// One component per material of the scene (concentrations), whatever `components` says.
     bool perMaterial = false;
     /// Whether a scene with the module on allocates the field (default: yes); a module whose
     /// field serves one of its options (the hourglass stiffness's rest state) leaves it out
     /// of the scenes without that option.
-    std::function<bool(const SimulationSetup&)> needed;
+    std::function<bool(const SimulationSetup&)> needed{};
 };
 
 /// Names of the fields every scene has.
