@@ -236,9 +236,10 @@ TEST_CASE("a solid ball of phase diffuses at the rate of its analytic solution, 
     // level's radius at every time (Crank 1975, eq. 6.18 with a unit initial value):
     //   eta(r, t) = (erf((R0 + r) / s) + erf((R0 - r) / s)) / 2
     //             - s / (2 sqrt(pi) r) (exp(-(R0 - r)^2 / s^2) - exp(-(R0 + r)^2 / s^2)),  s = 2 sqrt(D t).
-    const double R0 = 0.1, D = 1.5e-3;  // L_AC = 15, xi = 0.01
+    // D t as at D = 1.5e-3 to 1 s, in half the steps: the sound speed's step, not D's, is the limit.
+    const double R0 = 0.1, D = 3e-3;  // L_AC = 30, xi = 0.01
     json d = restingScene();
-    json ball = meltingMaterial(15.0);
+    json ball = meltingMaterial(30.0);
     ball["conductivity"] = 0.0;  // the temperature stays at T_m
     ball["latent_heat"] = 0.0;   // and no bulk term: the phase only diffuses
     d["materials"]["ball"] = ball;
@@ -263,7 +264,7 @@ TEST_CASE("a solid ball of phase diffuses at the rate of its analytic solution, 
         for (int k = 0; k < 60; ++k) ((etaAt(0.5 * (lo + hi)) > 0.5) ? lo : hi) = 0.5 * (lo + hi);
         return 0.5 * (lo + hi);
     };
-    const double t = 1.0;
+    const double t = 0.5;
     sim.advanceTo(t);
     const std::vector<Vec3> x = test::positionsOf(sim);
     const std::vector<float> eta = sim.particles().downloadFloats(field::phase);
@@ -283,7 +284,8 @@ TEST_CASE("a solid ball of phase diffuses at the rate of its analytic solution, 
     const double exact = halfLevel([&](double r) { return exactEta(r, t); });
     const double curvatureFlow = std::sqrt(R0 * R0 - 4.0 * D * t);
     MMSIM_MEASURED("ball of phase at t = " << t << " s: eta = 1/2 at r = " << simulated << " m, exact " << exact
-                                           << " m, mean-curvature flow " << curvatureFlow << " m (R0 = " << R0 << ")");
+                                           << " m, mean-curvature flow " << curvatureFlow << " m (R0 = " << R0 << "), "
+                                           << sim.stats().steps << " steps");
     // Within 10 % of the shrinkage the exact solution gives (about 3 spacings).
     CHECK(std::fabs((R0 - simulated) - (R0 - exact)) < 0.1 * (R0 - exact));
 }
