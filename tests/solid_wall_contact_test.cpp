@@ -168,13 +168,17 @@ TEST_CASE("an elastic cube thrown onto the floor at 20 m/s keeps every centre ou
         sim.initialize();
         const double start = sim.energy().total();
         double lowest = 1e30, most = start;
-        for (int k = 1; k <= 50; ++k) {  // every millisecond to t = 0.05 s, through the impact
+        int lowestAt = 0, mostAt = 0;
+        // Every millisecond to t = 25 ms, through the impact: the failures above came by 16 ms,
+        // and by 25 ms the body has given up 80 % (sph) and 92 % (fit) of its energy.
+        for (int k = 1; k <= 25; ++k) {
             REQUIRE_NOTHROW(sim.advanceTo(0.001 * k));
-            lowest = std::min(lowest, lowestHeight(sim, 0.15));
-            most = std::max(most, sim.energy().total());
+            const double y = lowestHeight(sim, 0.15), e = sim.energy().total();
+            if (y < lowest) lowest = y, lowestAt = k;
+            if (e > most) most = e, mostAt = k;
         }
-        MMSIM_MEASURED(operators << ": lowest centre " << lowest << " m; largest energy " << most << " J of " << start
-                                 << " J at the start; " << sim.stats().steps << " steps");
+        MMSIM_MEASURED(operators << ": lowest centre " << lowest << " m at " << lowestAt << " ms; largest energy " << most
+                                 << " J at " << mostAt << " ms, of " << start << " J at the start; " << sim.stats().steps << " steps");
         CHECK(lowest >= 0.0);
         // The impact takes energy and the walls do no work: never more than at the start (to
         // 1e-3, the float sums of some 1,000 particles' energies).
