@@ -69,7 +69,7 @@ grep -q '"steps_per_frame"' "$work/stdout" || { echo "FAIL: check prints no cost
 # A speed of sound of 80 km/s (a typo for 80 m/s): 1.5e5 steps a frame, said before the first step.
 expect 0 "check of a scene with 1.5e5 steps a frame" -- "$mmsim" check "$work/small.json" --set materials.water.speed_of_sound=80000
 grep -q '"warning": "one frame needs' "$work/stdout" || { echo "FAIL: check does not warn of 1.5e5 steps a frame"; failures=$((failures + 1)); }
-timeout -s INT 10 "$mmsim" run "$work/small.json" -o "$work/slow" --set materials.water.speed_of_sound=80000 >/dev/null 2>"$work/stderr"
+timeout -s INT 3 "$mmsim" run "$work/small.json" -o "$work/slow" --set materials.water.speed_of_sound=80000 >/dev/null 2>"$work/stderr"
 expect_stderr "one frame needs" "run warns of 1.5e5 steps a frame at the start"
 
 expect 0 "run" -- "$mmsim" run "$work/small.json" -o "$work/run" --backend cpu --progress lines
