@@ -115,6 +115,51 @@ TEST_CASE("a column of one mixture weighs and rests at the mixture's density", "
     CHECK(fastest < 0.05);
 }
 
+TEST_CASE("pure materials move bit for bit as the same materials given one-hot concentrations", "[unit][mixture]") {
+    // The fluid loops are compiled twice, for mixtures and for pure materials (mixtureOf,
+    // kernels/mixture.h). With every concentration 0 or 1 (and no mobility, so they stay so)
+    // the mixtures' blends are exact and both builds must take the same steps: a term the pure
+    // build dropped or reads differently shows here. Two liquids of density ratio 3, layered,
+    // slosh against the walls and each other.
+    json d = json::parse(R"({
+      "name": "layers",
+      "simulation": {"particle_spacing": 0.01, "fps": 20, "frames": 1},
+      "materials": {"light": {"kind": "fluid", "density": 1000, "viscosity": 1e-3},
+                    "heavy": {"kind": "fluid", "density": 3000}},
+      "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.08, 0.04, 0.06], "material": "light"},
+                  {"shape": "box", "min": [0, 0.04, 0], "max": [0.05, 0.08, 0.06], "material": "heavy"}],
+      "boundaries": [{"shape": "box", "mode": "container", "min": [0, 0, 0], "max": [0.1, 0.12, 0.06], "open": ["+y"]}]
+    })");
+    auto positionsById = [](const Simulation& sim) {
+        const std::vector<Vec3> x = test::positionsOf(sim);
+        const std::vector<uint32_t> id = sim.particles().downloadWords(field::id);
+        std::vector<Vec3> byId(x.size());
+        for (std::size_t k = 0; k < x.size(); ++k) byId[id[k]] = x[k];
+        return byId;
+    };
+    auto run = [&](const json& scene) {
+        Simulation sim(buildSetup(parseScene(scene), Backend::Cpu));
+        sim.initialize();
+        sim.advanceTo(0.05);
+        return std::make_pair(positionsById(sim), sim.stats().steps);
+    };
+    const auto [pure, pureSteps] = run(d);
+    d["sources"][0]["concentration"] = {{"light", 1.0}};
+    d["sources"][1]["concentration"] = {{"heavy", 1.0}};
+    Simulation probe(buildSetup(parseScene(d), Backend::Cpu));
+    REQUIRE(probe.particles().has(field::concentration));
+    const auto [mixed, mixedSteps] = run(d);
+    double farthest = 0.0, moved = 0.0;
+    for (std::size_t i = 0; i < pure.size(); ++i) farthest = std::max(farthest, double(length(pure[i] - mixed[i])));
+    const std::vector<Vec3> start = positionsById(probe);
+    for (std::size_t i = 0; i < start.size(); ++i) moved = std::max(moved, double(length(start[i] - pure[i])));
+    MMSIM_MEASURED(pure.size() << " particles, " << pureSteps << " and " << mixedSteps << " steps; moved up to "
+                               << moved << " m; the builds apart by " << farthest << " m");
+    CHECK(moved > 0.005);  // it sloshes: the comparison is of motion, not of rest
+    CHECK(pureSteps == mixedSteps);
+    CHECK(farthest == 0.0);
+}
+
 TEST_CASE("liquids that mix on a floor stay on it, and each keeps its mass", "[validation][mixture]") {
     // A layer of the light liquid (1000 kg/m^3) on one of the heavy (3000 kg/m^3), mixing
     // across their interface (D = L R T / V_M = 1.4e-3 m^2/s: a few spacings in 0.1 s). Each
