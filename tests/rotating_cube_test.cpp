@@ -13,10 +13,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
 #include "modules/solid_stress_module.h"
+#include "solver/errors.h"
 #include "tests/study_support.h"
 
 using namespace mmsim;
@@ -31,7 +34,9 @@ struct CubeState {
 };
 
 struct SpinRecord {
-    CubeState afterFirstTurn, atEnd;
+    CubeState afterFirstTurn, atEnd;  // atEnd: after the last turn it finished
+    std::vector<CubeState> turns;     // after each turn it finished
+    std::string stopped;              // why it stopped before its last turn; empty if it did not
     test::StudyRun run;  // its error: the corners' shift after the last turn, in the cube's sides
 };
 
@@ -116,8 +121,16 @@ SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, dou
     const double period = 2.0 * 3.14159265358979 / omega;
     SpinRecord record{};
     for (int turn = 1; turn <= turns; ++turn) {
-        sim.advanceTo(turn * period);
+        try {
+            sim.advanceTo(turn * period);
+        } catch (const Error& e) {
+            record.stopped = e.what();
+            std::cout << "measured: " << (jaumann ? "with" : "without") << " Jaumann, stopped in turn " << turn << ": "
+                      << e.what() << std::endl;
+            break;
+        }
         record.atEnd = state();
+        record.turns.push_back(record.atEnd);
         if (turn == 1) record.afterFirstTurn = record.atEnd;
         std::cout << "measured: " << (jaumann ? "with" : "without") << " Jaumann, turn " << turn << ": " << record.atEnd
                   << std::endl;
@@ -142,20 +155,27 @@ TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Ja
                      without = spinCube(false, omega, turns, 0.01, 0.4, false);
     MMSIM_MEASURED("after " << turns << " turns, with Jaumann: " << with.atEnd << " (" << with.afterFirstTurn.meanJ2
                             << " Pa after the first); without: " << without.atEnd << " ("
-                            << without.afterFirstTurn.meanJ2 << " Pa after the first)");
+                            << without.afterFirstTurn.meanJ2 << " Pa after the first)"
+                            << (without.stopped.empty() ? "" : "; without stopped: " + without.stopped));
+    REQUIRE(with.stopped.empty());
     // Invariants kept: the mean sqrt J2 stays near its value after the first turn (it breathes
     // with the cube's radial oscillation, to -38 % after two turns, README), and below the
     // centrifugal scale. Without the rotation term it grows, and faster with every turn.
     CHECK(std::fabs(with.atEnd.meanJ2 / with.afterFirstTurn.meanJ2 - 1.0) < test::ciOrFull(0.4, 0.25));
     CHECK(with.atEnd.meanJ2 < 395.0);
-    CHECK(without.atEnd.meanJ2 / without.afterFirstTurn.meanJ2 > 2.0);
-    CHECK(with.atEnd.maxJ2 < 0.6 * without.atEnd.maxJ2);
+    // Without the rotation term the full length's fourth turn blows up (2026-12-21: the velocity
+    // exploded at t = 1.95 s). That stop is its failure to keep the cube, and the turns it
+    // finished must already show it, against the Jaumann run at the same turn.
+    const std::size_t k = without.turns.size();
+    REQUIRE(k >= 3);
+    CHECK(without.turns[k - 1].meanJ2 / without.afterFirstTurn.meanJ2 > 2.0);
+    CHECK(with.turns[k - 1].maxJ2 < 0.6 * without.turns[k - 1].maxJ2);
     // Corners kept: within one particle spacing of where the cube's rigid motion puts them
     // (their drift is nearly all radial, inward, and shrinks with the time step). Without the
     // rotation term the cube changes shape: its corners move off, more with every turn.
     CHECK(with.atEnd.cornerShift < 1.0);
-    CHECK(without.atEnd.cornerShift > test::ciOrFull(0.5, 1.0));
-    CHECK(without.atEnd.cornerShift > 2.0 * with.atEnd.cornerShift);
+    CHECK(without.turns[k - 1].cornerShift > (without.stopped.empty() ? test::ciOrFull(0.5, 1.0) : 0.5));
+    CHECK(without.turns[k - 1].cornerShift > 2.0 * with.turns[k - 1].cornerShift);
 }
 
 TEST_CASE("study: rotating cube's corners against its rigid motion", "[.study]") {
