@@ -163,9 +163,9 @@ TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Ja
     // centrifugal scale. Without the rotation term it grows, and faster with every turn.
     CHECK(std::fabs(with.atEnd.meanJ2 / with.afterFirstTurn.meanJ2 - 1.0) < test::ciOrFull(0.4, 0.25));
     CHECK(with.atEnd.meanJ2 < 395.0);
-    // Without the rotation term the full length's fourth turn blows up (2026-12-21: the velocity
-    // exploded at t = 1.95 s). That stop is its failure to keep the cube, and the turns it
-    // finished must already show it, against the Jaumann run at the same turn.
+    // Without the rotation term the full length blows up in its fourth turn (README, validation
+    // table). That stop is its failure to keep the cube, and the turns it finished must already
+    // show it, against the Jaumann run at the same turn.
     const std::size_t k = without.turns.size();
     REQUIRE(k >= 3);
     CHECK(without.turns[k - 1].meanJ2 / without.afterFirstTurn.meanJ2 > 2.0);
