@@ -34,10 +34,11 @@ struct CubeState {
 };
 
 struct SpinRecord {
-    CubeState afterFirstTurn, atEnd;  // atEnd: after the last turn it finished
-    std::vector<CubeState> turns;     // after each turn it finished
-    std::string stopped;              // why it stopped before its last turn; empty if it did not
+    std::vector<CubeState> turns;  // after each turn it finished
+    std::string stopped;           // why it stopped before its last turn; empty if it did not
     test::StudyRun run;  // its error: the corners' shift after the last turn, in the cube's sides
+    const CubeState& afterFirstTurn() const { return turns.front(); }
+    const CubeState& atEnd() const { return turns.back(); }
 };
 
 std::ostream& operator<<(std::ostream& out, const CubeState& s) {
@@ -129,14 +130,12 @@ SpinRecord spinCube(bool jaumann, double omega, int turns, double dx = 0.01, dou
                       << e.what() << std::endl;
             break;
         }
-        record.atEnd = state();
-        record.turns.push_back(record.atEnd);
-        if (turn == 1) record.afterFirstTurn = record.atEnd;
-        std::cout << "measured: " << (jaumann ? "with" : "without") << " Jaumann, turn " << turn << ": " << record.atEnd
+        record.turns.push_back(state());
+        std::cout << "measured: " << (jaumann ? "with" : "without") << " Jaumann, turn " << turn << ": " << record.atEnd()
                   << std::endl;
     }
     record.run = {long(sim.particles().size()), long(sim.stats().steps), test::secondsSince(start),
-                  record.atEnd.cornerShift * dx / 0.1};
+                  record.turns.empty() ? 1.0 : record.atEnd().cornerShift * dx / 0.1};
     return record;
 }
 
@@ -153,29 +152,29 @@ TEST_CASE("a rotating elastic cube keeps its corners and stress only with the Ja
     // the corners 0.29 spacings off against 0.27 with the Jaumann rate).
     const SpinRecord with = spinCube(true, omega, turns, 0.01, 0.4, false),
                      without = spinCube(false, omega, turns, 0.01, 0.4, false);
-    MMSIM_MEASURED("after " << turns << " turns, with Jaumann: " << with.atEnd << " (" << with.afterFirstTurn.meanJ2
-                            << " Pa after the first); without: " << without.atEnd << " ("
-                            << without.afterFirstTurn.meanJ2 << " Pa after the first)"
-                            << (without.stopped.empty() ? "" : "; without stopped: " + without.stopped));
     REQUIRE(with.stopped.empty());
+    const std::size_t k = without.turns.size();
+    REQUIRE(k >= 3);
+    MMSIM_MEASURED("after " << turns << " turns, with Jaumann: " << with.atEnd() << " (" << with.afterFirstTurn().meanJ2
+                            << " Pa after the first); without, after " << k << ": " << without.atEnd() << " ("
+                            << without.afterFirstTurn().meanJ2 << " Pa after the first)"
+                            << (without.stopped.empty() ? "" : "; without stopped: " + without.stopped));
     // Invariants kept: the mean sqrt J2 stays near its value after the first turn (it breathes
     // with the cube's radial oscillation, to -38 % after two turns, README), and below the
     // centrifugal scale. Without the rotation term it grows, and faster with every turn.
-    CHECK(std::fabs(with.atEnd.meanJ2 / with.afterFirstTurn.meanJ2 - 1.0) < test::ciOrFull(0.4, 0.25));
-    CHECK(with.atEnd.meanJ2 < 395.0);
+    CHECK(std::fabs(with.atEnd().meanJ2 / with.afterFirstTurn().meanJ2 - 1.0) < test::ciOrFull(0.4, 0.25));
+    CHECK(with.atEnd().meanJ2 < 395.0);
     // Without the rotation term the full length blows up in its fourth turn (README, validation
     // table). That stop is its failure to keep the cube, and the turns it finished must already
     // show it, against the Jaumann run at the same turn.
-    const std::size_t k = without.turns.size();
-    REQUIRE(k >= 3);
-    CHECK(without.turns[k - 1].meanJ2 / without.afterFirstTurn.meanJ2 > 2.0);
-    CHECK(with.turns[k - 1].maxJ2 < 0.6 * without.turns[k - 1].maxJ2);
+    CHECK(without.atEnd().meanJ2 / without.afterFirstTurn().meanJ2 > 2.0);
+    CHECK(with.turns[k - 1].maxJ2 < 0.6 * without.atEnd().maxJ2);
     // Corners kept: within one particle spacing of where the cube's rigid motion puts them
     // (their drift is nearly all radial, inward, and shrinks with the time step). Without the
     // rotation term the cube changes shape: its corners move off, more with every turn.
-    CHECK(with.atEnd.cornerShift < 1.0);
-    CHECK(without.turns[k - 1].cornerShift > (without.stopped.empty() ? test::ciOrFull(0.5, 1.0) : 0.5));
-    CHECK(without.turns[k - 1].cornerShift > 2.0 * with.turns[k - 1].cornerShift);
+    CHECK(with.atEnd().cornerShift < 1.0);
+    CHECK(without.atEnd().cornerShift > (without.stopped.empty() ? test::ciOrFull(0.5, 1.0) : 0.5));
+    CHECK(without.atEnd().cornerShift > 2.0 * with.turns[k - 1].cornerShift);
 }
 
 TEST_CASE("study: rotating cube's corners against its rigid motion", "[.study]") {
