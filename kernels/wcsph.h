@@ -117,6 +117,7 @@ struct DensityRateArgs {
     KernelParams kernel;
     Vec3 gravity;
     const Mat3* solidGradient;  // (grad u)_i of solid particles; null without solids
+    const float* solidFraction; // eta of the phase field; null without phase change
     float* densityRate;
 };
 
@@ -129,7 +130,9 @@ struct DensityRateArgs {
 /// diffusion does not erode a fluid at rest, and the difference is of density over rest density
 /// so that it does not diffuse across an interface between materials. Only pairs of one
 /// material diffuse, and only liquids: in a bent solid beam the density gradient across the
-/// section is the bending stiffness's volumetric part, which diffusion would erase.
+/// section is the bending stiffness's volumetric part, which diffusion would erase. A melt is a
+/// liquid: a phase-changing pair diffuses by the product of its liquid shares (1 - eta), which
+/// keeps the exchange symmetric (without it a melt's density, floored at rho0, can only ratchet up).
 /// Continuity rather than summation: pressure then follows compression alone and not the
 /// particles' arrangement. With c0 = 10 u_max a fluid is compressed by about 0.5 %, and the
 /// summation's density error under disorder is of the same size, i.e. 100 % of rho g H; the
@@ -150,6 +153,8 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
     const float hydrostatic = mi.restDensity / (mi.soundSpeed * mi.soundSpeed);
+    const bool melts = mi.changesPhase && a.solidFraction;
+    const float liquidi = melts ? 1.0f - a.solidFraction[i] : 1.0f;
     float divergence = 0.0f, diffusion = 0.0f;
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;
@@ -162,8 +167,10 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
             rhoj / mixedProperty(mixture, a.material, a.materials, j, [](const WcsphMaterial& m) { return m.restDensity; });
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
-        if (samePair)
-            diffusion += Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
+        if (samePair) {
+            const float share = melts ? liquidi * (1.0f - a.solidFraction[j]) : 1.0f;
+            diffusion += share * Vj * 2.0f * rhoJI * dot(-1.0f * xij, grad) / (r2 + 0.01f * h * h);
+        }
     });
     if (a.boundary.count > 0 && !mi.quadraticFitPairs)  // the fit holds the walls of a solid's own pairs
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {

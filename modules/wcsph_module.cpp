@@ -20,7 +20,7 @@ void WcsphModule::computeState(StepContext& ctx) {
     DensityRateArgs rate{p.get<Vec3>(field::position), p.get<Vec3>(field::velocity), p.get<float>(field::mass),
                          p.get<float>(field::density), p.get<uint32_t>(field::material), materials_.data(),
                          mixtureIn(p), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
-                         p.find<Mat3>(field::solidVelocityGradient),
+                         p.find<Mat3>(field::solidVelocityGradient), p.find<float>(field::phase),
                          newRate_.data()};
     // Each loop is compiled twice, with the mixtures' blends (23) and without them for a scene of
     // pure materials (BENCHMARKS.md, Where a step's time goes). The cap takes the mixed density
@@ -35,7 +35,7 @@ void WcsphModule::computeState(StepContext& ctx) {
     float* pressure = p.get<float>(field::pressure);
     const uint32_t* material = rate.material;
     const WcsphMaterial* materials = materials_.data();
-    const float* solidFraction = p.find<float>(field::phase);
+    const float* solidFraction = rate.solidFraction;
     const MixtureView mixture = rate.mixture;
     const float dt = ctx.dt;
     parallelFor(ctx.backend, "wcsph_density_update", n, MM_DEVICE_LAMBDA(int i) {

@@ -84,9 +84,10 @@ void deriveMaterialConstants(SimulationSetup& s, float deltaSph) {
         f.densityFloor = kind == "granular" && f.pressureFloor > -1e37f ? taitDensityAt(f, f.pressureFloor) : 0.0f;
         f.artificialViscosity = float(v.number("artificial_viscosity"));
         f.kinematicViscosity = float(v.number("viscosity"));
-        f.densityDiffusion = liquid ? deltaSph : 0.0f;
-        // phase_change's switch (modules/phase_change_module.cpp): the melt's share is a liquid.
+        // phase_change's switch (modules/phase_change_module.cpp): the melt's share is a liquid,
+        // and diffuses density by that share (computeDensityRate).
         f.changesPhase = !liquid && v.has("phase_mobility") && v.number("phase_mobility") > 0.0 ? 1 : 0;
+        f.densityDiffusion = liquid || f.changesPhase ? deltaSph : 0.0f;
         s.materials.push_back(f);
         s.solids.push_back(solid);
         if (liquid && !(c0 > 0.0)) ownSpeed.push_back(k);
