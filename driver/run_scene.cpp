@@ -171,7 +171,7 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         for (float m : sim.particles().downloadFloats(field::mass)) sum += m;
         return sum;
     };
-    const double massAtStart = totalMass();
+    const double massAtStart = totalMass(), removedAtStart = sim.stats().removedMass;
     FrameWriter writer;
     // A checkpoint goes through the writer after the frames before it, so that a checkpoint on
     // disk means its frames are too. All are kept: --frames A-B --resume starts from the newest
@@ -241,8 +241,14 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     for (int frame = startFrame + 1; frame <= lastFrame; ++frame) {
         const auto frameStart = std::chrono::steady_clock::now();
         const std::map<std::string, long long> boundsBefore = sim.stepBounds();
+        const long long removedBefore = sim.stats().removed;
         const bool reached = sim.advanceTo(double(frame) / scene.simulation.fps, options.stop);
         synchronize(options.backend);
+        if (sim.stats().removed > removedBefore)
+            spdlog::warn("frame {}: {} particles left the scene's box (simulation.domain) and were removed ({} in all, "
+                         "{:.3g} % of the mass)",
+                         frame, sim.stats().removed - removedBefore, sim.stats().removed,
+                         100.0 * sim.stats().removedMass / (massAtStart + removedAtStart));
         result.stepSeconds += secondsSince(frameStart);
         result.stats = sim.stats();
         result.steps = sim.stats().steps - stepsAtStart;
@@ -275,7 +281,8 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     writer.finish();  // the run ends only when the last frame is on disk
     if (scene.output.particles && scene.output.xdmf) result.files.push_back(xdmfPath);
     result.stats = sim.stats();
-    result.massRelativeChange = massAtStart > 0.0 ? (totalMass() - massAtStart) / massAtStart : 0.0;
+    const double removedInRun = sim.stats().removedMass - removedAtStart;
+    result.massRelativeChange = massAtStart > 0.0 ? (totalMass() + removedInRun - massAtStart) / massAtStart : 0.0;
     result.wallSeconds = secondsSince(start);
     result.writeSeconds = writer.busySeconds();
     result.waitSeconds = writer.blockedSeconds();

@@ -46,8 +46,9 @@ struct RunResult {
     // Where output time went: copies and grid sampling on the step thread, compression and
     // writing on the writer thread, and how long the step loop waited for the writer.
     double captureSeconds = 0.0, writeSeconds = 0.0, waitSeconds = 0.0;
-    // Conservation: relative change of the total particle mass over the run (0 while no module
-    // moves mass between particles; emitters and dissolution will).
+    // Conservation: relative change of the total particle mass over the run, the mass of the
+    // particles that left the scene's box counted as kept (0 while no module moves mass between
+    // particles; emitters and dissolution will). Those particles: stats.removed, stats.removedMass.
     double massRelativeChange = 0.0;
     // The energy of each frame this run wrote: a run that gains energy beyond the work of
     // gravity and the walls shows here.

@@ -58,6 +58,7 @@ nlohmann::json runSummary(const Scene& scene, const RunOptions& options, const R
         {"output_s", {{"copy_and_grids", r.captureSeconds}, {"writer", r.writeSeconds}, {"step_loop_waited", r.waitSeconds}}},
         {"conservation", {{"mass_relative_change", r.massRelativeChange}, {"max_compression", s.maxCompression},
                           {"energy_change_J", energyChange}}},
+        {"left_the_domain", {{"particles", s.removed}, {"mass_kg", s.removedMass}}},
         {"energy_J", energy},
         {"files", files},
         {"exit_code", exitCode},

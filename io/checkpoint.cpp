@@ -40,6 +40,10 @@ std::string checksumOf(const Checkpoint& c) {
     f.add(&s.stats.maxCompression, sizeof s.stats.maxCompression);
     f.add(&s.particleCount, sizeof s.particleCount);
     f.add(&s.boundaryCount, sizeof s.boundaryCount);
+    if (s.stats.removed > 0) {  // so that a checkpoint from before removal still verifies
+        f.add(&s.stats.removed, sizeof s.stats.removed);
+        f.add(&s.stats.removedMass, sizeof s.stats.removedMass);
+    }
     for (const auto* fields : {&s.particles, &s.boundary})
         for (const auto& [name, words] : *fields) {
             f.add(name.data(), name.size());
@@ -106,6 +110,8 @@ void writeCheckpoint(const std::string& path, const Checkpoint& c) {
         writeScalarAttribute(file, "dt_sum", H5T_NATIVE_DOUBLE, s.stats.dtSum, path);
         writeScalarAttribute(file, "max_compression", H5T_NATIVE_DOUBLE, s.stats.maxCompression, path);
         writeScalarAttribute(file, "particle_count", H5T_NATIVE_INT, s.particleCount, path);
+        writeScalarAttribute(file, "particles_removed", H5T_NATIVE_LLONG, s.stats.removed, path);
+        writeScalarAttribute(file, "mass_removed", H5T_NATIVE_DOUBLE, s.stats.removedMass, path);
         writeScalarAttribute(file, "boundary_count", H5T_NATIVE_INT, s.boundaryCount, path);
         writeStringAttribute(file, "scene_hash", c.sceneHash, path);
         writeStringAttribute(file, "version", c.version, path);
@@ -142,6 +148,9 @@ Checkpoint readCheckpoint(const std::string& path) {
                           readScalarAttribute(file, "particle_count", H5T_NATIVE_INT, s.particleCount) &&
                           readScalarAttribute(file, "boundary_count", H5T_NATIVE_INT, s.boundaryCount);
     if (!complete) throw Error(ErrorKind::MissingInput, path + ": not a checkpoint (attributes missing)");
+    // Absent from checkpoints written before particles could leave: none had.
+    readScalarAttribute(file, "particles_removed", H5T_NATIVE_LLONG, s.stats.removed);
+    readScalarAttribute(file, "mass_removed", H5T_NATIVE_DOUBLE, s.stats.removedMass);
     c.sceneHash = readStringAttribute(file, "scene_hash");
     c.version = readStringAttribute(file, "version");
     s.particles = readGroup(file, "particles", path);

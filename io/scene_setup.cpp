@@ -195,6 +195,21 @@ SimulationSetup buildSetup(const Scene& scene, Backend backend) {
     };
     for (const Vec3& p : s.position) grow(p);
     for (const Vec3& p : s.boundaryPosition) grow(p);
+    // The keep box: the domain given, or around a scene with walls its bounds widened by half
+    // their largest extent (room for a splash to rise and land); a particle that leaves it fell
+    // off the scene (Simulation::removeParticlesOutside). Without walls nothing stops a fall, and
+    // nothing is removed.
+    if (sim.hasDomain) {
+        s.hasKeepBox = true;
+        s.keepLower = toVec3(sim.domainMin);
+        s.keepUpper = toVec3(sim.domainMax);
+    } else if (!s.boundaryPosition.empty()) {
+        const Vec3 size = hi - lo;
+        const float m = std::max(2.0f * s.supportRadius, 0.5f * std::max({size.x, size.y, size.z}));
+        s.hasKeepBox = true;
+        s.keepLower = lo - Vec3{m, m, m};
+        s.keepUpper = hi + Vec3{m, m, m};
+    }
     if (sim.hasDomain) {
         s.domainLower = toVec3(sim.domainMin);
         s.domainUpper = toVec3(sim.domainMax);

@@ -1,6 +1,7 @@
 #include "solver/field_sampler.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -56,7 +57,13 @@ SampledFields FieldSampler::sample(const std::vector<Vec3>& points, const std::v
     SampledFields out;
     const int n = int(points.size());
     const Vec3 margin{kernel_.H, kernel_.H, kernel_.H};
-    NeighbourGrid grid(backend_, lower_ - margin, upper_ + margin, kernel_.H);
+    const Vec3 lower = lower_ - margin, upper = upper_ + margin;
+    // Cells of H, or larger where a few particles far out would make them more than 2^24: any
+    // cell of at least H finds every neighbour, only scanning more.
+    const double cells = double(upper.x - lower.x) * double(upper.y - lower.y) * double(upper.z - lower.z) /
+                         (double(kernel_.H) * kernel_.H * kernel_.H);
+    const float cell = kernel_.H * float(std::max(1.0, 1.01 * std::cbrt(cells / double(1 << 24))));
+    NeighbourGrid grid(backend_, lower, upper, cell);
     grid.sortAndBuild(particles_);
 
     ParticleStore samples(backend_);

@@ -1,7 +1,9 @@
 #include "solver/neighbour_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "solver/errors.h"
 #include "solver/launch.h"
@@ -26,12 +28,37 @@ GridView NeighbourGrid::view() const {
     return GridView{origin_, 1.0f / cellSize_, dims_, cellStart_.data(), cellEnd_.data()};
 }
 
-void NeighbourGrid::sortAndBuild(ParticleStore& store) {
-    const int n = store.size();
-    if (keys_.size() < std::size_t(n)) {
+void NeighbourGrid::reserveScratch(const ParticleStore& store) {
+    if (keys_.size() < std::size_t(store.size())) {
         keys_.resize(std::size_t(store.capacity()));
         order_.resize(std::size_t(store.capacity()));
     }
+}
+
+int NeighbourGrid::moveOutsideToEnd(ParticleStore& store, Vec3 lower, Vec3 upper) {
+    const int n = store.size();
+    reserveScratch(store);
+    const Vec3* x = store.get<Vec3>(field::position);
+    uint32_t* keys = keys_.data();
+    uint32_t* order = order_.data();
+    parallelFor(backend_, "outside_keys", n, MM_DEVICE_LAMBDA(int i) {
+        const Vec3 p = x[i];
+        const bool outside = p.x < lower.x || p.y < lower.y || p.z < lower.z || p.x > upper.x || p.y > upper.y ||
+                             p.z > upper.z;
+        keys[i] = outside ? 1u : 0u;
+        order[i] = uint32_t(i);
+    });
+    const std::vector<uint32_t> flags = keys_.download();
+    const int out = int(std::count(flags.begin(), flags.begin() + n, 1u));
+    if (out == 0) return 0;
+    sortPairs(backend_, keys, order, n);  // stable: the particles inside keep their order
+    store.permute(order);
+    return out;
+}
+
+void NeighbourGrid::sortAndBuild(ParticleStore& store) {
+    const int n = store.size();
+    reserveScratch(store);
     const GridView g = view();
     const Vec3* x = store.get<Vec3>(field::position);
     uint32_t* keys = keys_.data();

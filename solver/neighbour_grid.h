@@ -15,11 +15,17 @@ public:
 
     /// Reorders `store` by cell (every field follows) and rebuilds the cell ranges.
     void sortAndBuild(ParticleStore& store);
+    /// Moves the particles outside [lower, upper] to the end of `store`, every field following
+    /// and the others keeping their order; returns how many moved. The cell ranges are stale
+    /// until the next sortAndBuild.
+    int moveOutsideToEnd(ParticleStore& store, Vec3 lower, Vec3 upper);
 
     GridView view() const;
     long long cellCount() const { return (long long)dims_.x * dims_.y * dims_.z; }
 
 private:
+    void reserveScratch(const ParticleStore& store);
+
     Backend backend_;
     Vec3 origin_;
     float cellSize_;

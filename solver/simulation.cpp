@@ -21,6 +21,9 @@ Simulation::Simulation(const SimulationSetup& s)
       speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
     particleSpacing_ = s.particleSpacing;
+    hasKeepBox_ = s.hasKeepBox;
+    keepLower_ = s.keepLower;
+    keepUpper_ = s.keepUpper;
     std::vector<float> restDensity;
     for (const WcsphMaterial& m : s.materials) {
         maxSignalSpeed_ = std::max(maxSignalSpeed_, m.soundSpeed);
@@ -301,9 +304,23 @@ bool Simulation::advanceTo(double t, const volatile int* stop) {
             dt = 0.5 * remaining;
         step(float(dt));
         if (last) time_ = t;  // no rounding drift between frames
-        if (stop && *stop) return time_ >= t;
+        if (stop && *stop && time_ < t) return false;
     }
+    // Once a frame, not every step: a resume from a mid-frame checkpoint then removes exactly
+    // what the uninterrupted run removed.
+    removeParticlesOutside();
     return true;
+}
+
+void Simulation::removeParticlesOutside() {
+    if (!hasKeepBox_) return;
+    const int n = particles_.size();
+    const int out = grid_.moveOutsideToEnd(particles_, keepLower_, keepUpper_);
+    if (out == 0) return;
+    const std::vector<float> mass = particles_.downloadFloats(field::mass);
+    for (int i = n - out; i < n; ++i) stats_.removedMass += mass[std::size_t(i)];
+    stats_.removed += out;
+    particles_.resize(n - out);
 }
 
 namespace {

@@ -31,6 +31,10 @@ struct SimulationSetup {
     KernelShape kernelShape = KernelShape::CubicSpline;
     Vec3 gravity{0.0f, -9.81f, 0.0f};
     Vec3 domainLower{}, domainUpper{};
+    // The box the scene happens in: a particle outside it at the end of a frame is removed
+    // (it fell off the scene and would fall on, shortening every step). Off when not set.
+    bool hasKeepBox = false;
+    Vec3 keepLower{}, keepUpper{};
     TimeStepLimits timeStep;
     std::vector<WcsphMaterial> materials;  // every material's equation of state and viscosities
     std::vector<SolidMaterial> solids;     // one per material; SolidModel::None for liquids
@@ -58,6 +62,8 @@ struct StepStats {
     long long steps = 0;
     double dtMin = 0.0, dtMax = 0.0, dtSum = 0.0;
     double maxCompression = 0.0;  // the largest rho / rho0 - 1 any particle reached
+    long long removed = 0;        // particles that left the keep box, and their mass (kg)
+    double removedMass = 0.0;
 };
 
 /// Everything a run needs to continue exactly where it was: every field of both particle
@@ -84,6 +90,7 @@ public:
     void step(float dt);
     /// Steps until time() == t exactly; the last steps are shortened to land on t. With `stop`,
     /// returns false after the first step that ends with *stop set (a signal), true at t.
+    /// At t, the particles outside the keep box are removed (StepStats::removed).
     bool advanceTo(double t, const volatile int* stop = nullptr);
 
     SimulationState saveState() const;
@@ -120,6 +127,7 @@ public:
 
 private:
     StepContext context(float dt);
+    void removeParticlesOutside();
     /// "velocity 3.2e4 at particle id 17 (material 0) at (x, y, z) m, ..." for the particle
     /// with the largest of `norms` (non-finite first): what a failure report names.
     std::string describeWorst(const char* quantity, const DeviceArray<float>& norms) const;
@@ -134,6 +142,8 @@ private:
     TimeStepLimits limits_;
     float maxSignalSpeed_ = 0.0f;
     float particleSpacing_ = 0.0f;  // also the walls' lattice spacing (keepOutOfWalls)
+    bool hasKeepBox_ = false;
+    Vec3 keepLower_{}, keepUpper_{};
     ParticleStore particles_, boundary_;
     NeighbourGrid grid_, boundaryGrid_;
     std::vector<ActiveModule> modules_;

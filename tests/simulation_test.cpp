@@ -1,9 +1,12 @@
 // The step loop: exact frame times, time-step limits, conservation, failure detection.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <utility>
 
+#include "io/checkpoint.h"
 #include "solver/errors.h"
 #include "tests/validation_support.h"
 
@@ -180,4 +183,83 @@ TEST_CASE("an exploding velocity stops the run and names the particle", "[unit][
 TEST_CASE("an exploding density stops the run and names the particle", "[unit][solver]") {
     // The blocks' water at 1000 kg/m^3, compressed just past the bound.
     checkExplosion(field::density, 7, 1000.0f * (1.0f + 1.01f * Simulation::kMaxCompression), "density exploded");
+}
+
+namespace {
+/// A water block on a floor, and a small cube beside the floor that falls past it.
+Scene blockAndFallingCube() {
+    return parseScene(json::parse(R"({
+      "name": "falls_off",
+      "simulation": {"particle_spacing": 0.01, "fps": 10, "frames": 1},
+      "materials": {"water": {"kind": "fluid", "density": 1000, "speed_of_sound": 20}},
+      "sources": [
+        {"shape": "box", "min": [0, 0, 0], "max": [0.04, 0.02, 0.04], "material": "water"},
+        {"shape": "box", "min": [0.2, 0.0, 0], "max": [0.22, 0.02, 0.02], "material": "water"}
+      ],
+      "boundaries": [{"shape": "box", "mode": "solid", "min": [-0.01, -0.03, -0.01], "max": [0.05, 0.0, 0.05]}]
+    })"));
+}
+
+std::vector<uint32_t> idsOf(const Simulation& sim) {
+    std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
+    std::sort(ids.begin(), ids.end());
+    return ids;
+}
+}  // namespace
+
+TEST_CASE("a particle that falls off the scene is removed at the end of its frame, with its mass", "[unit][solver]") {
+    const Scene scene = blockAndFallingCube();
+    const SimulationSetup setup = buildSetup(scene, Backend::Cpu);
+    // Particle centres span 0.22 m along x and reach 0.025 m below the floor's face: the box
+    // ends half the largest extent below that, at y = -0.135 m.
+    REQUIRE(setup.hasKeepBox);
+    CHECK(setup.keepLower.y == Approx(-0.135).margin(0.003));
+    Simulation sim(setup);
+    sim.initialize();
+    const int n = sim.particles().size();
+    std::vector<uint32_t> onFloor, falling;
+    {
+        const std::vector<float> x = sim.particles().downloadFloats(field::position);
+        const std::vector<uint32_t> id = sim.particles().downloadWords(field::id);
+        for (int i = 0; i < n; ++i) (x[3 * std::size_t(i)] > 0.1f ? falling : onFloor).push_back(id[std::size_t(i)]);
+    }
+    REQUIRE(falling.size() == 8);
+    std::sort(onFloor.begin(), onFloor.end());
+    const std::vector<float> m = sim.particles().downloadFloats(field::mass);
+    const double cubeMass = 8.0 * m[0];
+
+    // The cube, its lowest centre at 0.005 m, falls out of the box after sqrt(2 0.14 / g) = 0.17 s.
+    sim.advanceTo(0.1);
+    CHECK(sim.particles().size() == n);
+    CHECK(sim.stats().removed == 0);
+    sim.advanceTo(0.2);
+    MMSIM_MEASURED("removed " << sim.stats().removed << " particles, " << sim.stats().removedMass << " kg");
+    CHECK(sim.stats().removed == 8);
+    CHECK(sim.stats().removedMass == Approx(cubeMass).epsilon(1e-6));
+    CHECK(sim.particles().size() == n - 8);
+    CHECK(idsOf(sim) == onFloor);
+    // The rest steps on over a store that shrank, and the count survives a checkpoint.
+    sim.advanceTo(0.25);
+    CHECK(idsOf(sim) == onFloor);
+    const std::string path = (std::filesystem::temp_directory_path() / "mmsim_removed_test.ckpt.h5").string();
+    Checkpoint c;
+    c.state = sim.saveState();
+    writeCheckpoint(path, c);
+    const Checkpoint back = readCheckpoint(path);
+    std::filesystem::remove(path);
+    CHECK(back.state.particleCount == n - 8);
+    CHECK(back.state.stats.removed == 8);
+    CHECK(back.state.stats.removedMass == sim.stats().removedMass);
+}
+
+TEST_CASE("without walls nothing is removed; a domain given is the box", "[unit][solver]") {
+    CHECK_FALSE(buildSetup(collidingBlocks(), Backend::Cpu).hasKeepBox);
+    Scene scene = blockAndFallingCube();
+    scene.simulation.hasDomain = true;
+    scene.simulation.domainMin = {-0.5, -0.5, -0.5};
+    scene.simulation.domainMax = {0.5, 0.05, 0.5};
+    const SimulationSetup s = buildSetup(scene, Backend::Cpu);
+    CHECK(s.hasKeepBox);
+    CHECK(s.keepLower.y == -0.5f);
+    CHECK(s.keepUpper.y == 0.05f);
 }

@@ -161,3 +161,20 @@ TEST_CASE("a z-up grid turns the scene's +y onto +z", "[io][vdb]") {
     CHECK(file.getMetadata()->metaValue<std::string>("up_axis") == "z");
     file.close();
 }
+
+TEST_CASE("a particle kilometres away neither overflows the sampling grid nor changes the sums", "[io][vdb]") {
+    // At H = 2.6 cm a box out to 5 km would hold 1e19 cells of H; the sampler widens its cells.
+    const KernelParams kernel = makeKernelParams(0.026);
+    auto words = [](const std::vector<float>& v) {
+        std::vector<uint32_t> w(v.size());
+        std::memcpy(w.data(), v.data(), 4 * v.size());
+        return w;
+    };
+    const std::vector<float> position = {0.0f, 0.0f, 0.0f, 0.01f, 0.0f, 0.0f, 5000.0f, -5000.0f, 5000.0f};
+    const std::vector<float> mass = {1.0f, 2.0f, 4.0f};
+    FieldSampler sampler(Backend::Cpu, kernel);
+    sampler.setParticles(words(position), words(mass), {0, 0, 0}, {});
+    const SampledFields s = sampler.sample({Vec3{0.0f, 0.0f, 0.0f}, Vec3{5000.0f, -5000.0f, 5000.0f}}, {}, false);
+    CHECK(s.density[0] == Approx(1.0 * kernelW(kernel, 0.0f) + 2.0 * kernelW(kernel, 0.01f)).epsilon(1e-5));
+    CHECK(s.density[1] == Approx(4.0 * kernelW(kernel, 0.0f)).epsilon(1e-5));
+}
