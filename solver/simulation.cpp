@@ -18,7 +18,7 @@ Simulation::Simulation(const SimulationSetup& s)
       particles_(s.backend), boundary_(s.backend),
       grid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius),
       boundaryGrid_(s.backend, s.domainLower, s.domainUpper, s.supportRadius), restDensity_(s.backend, 0),
-      speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0) {
+      speed_(s.backend, 0), accel_(s.backend, 0), compression_(s.backend, 0), nearWall_(s.backend, 0) {
     maxSignalSpeed_ = s.maxSignalSpeed;
     particleSpacing_ = s.particleSpacing;
     hasKeepBox_ = s.hasKeepBox;
@@ -140,7 +140,7 @@ std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
     const double cells = std::ceil((s.domainUpper.x - s.domainLower.x) / cell) *
                          std::ceil((s.domainUpper.y - s.domainLower.y) / cell) *
                          std::ceil((s.domainUpper.z - s.domainLower.z) / cell);
-    return particleBytes + boundaryBytes + std::size_t(2.0 * cells * 8.0);
+    return particleBytes + boundaryBytes + std::size_t(cells * (2.0 * 8.0 + 1.0));  // + the walls' block flags
 }
 
 StepContext Simulation::context(float dt) {
@@ -155,6 +155,7 @@ StepContext Simulation::context(float dt) {
         b.densityRatio = boundary_.get<float>(boundary_field::densityRatio);
     }
     b.grid = boundaryGrid_.view();
+    b.nearWall = nearWall_.size() > 0 ? nearWall_.data() : nullptr;
     return StepContext{backend_, particles_, boundary_, grid_.view(), b, kernel_, gravity_, time_ + dt, dt};
 }
 
@@ -165,7 +166,10 @@ void Simulation::computeRatesAndForces(StepContext& ctx) {
 }
 
 void Simulation::initialize() {
-    if (boundary_.size() > 0) boundaryGrid_.sortAndBuild(boundary_);
+    if (boundary_.size() > 0) {
+        boundaryGrid_.sortAndBuild(boundary_);
+        boundaryGrid_.markOccupiedBlocks(nearWall_);  // the walls are static
+    }
     grid_.sortAndBuild(particles_);
     StepContext ctx = context(0.0f);
     computeRatesAndForces(ctx);
