@@ -431,3 +431,51 @@ TEST_CASE("a scene with phase keys keeps its phase field even where nothing chan
     const std::vector<float> eta = sim.particles().downloadFloats(field::phase);
     CHECK(*std::min_element(eta.begin(), eta.end()) == 1.0f);
 }
+
+TEST_CASE("a melt diffuses density as a liquid does (delta-SPH)", "[unit][phase]") {
+    // A block at rest, one particle in its middle given 20 % more density, one step of 1 us:
+    // at rest the continuity term moves density only at second order in the step, delta-SPH
+    // at first. A melt's density must leave the particle as a liquid's does (its density is
+    // floored at rho0, and without diffusion it could only ratchet up: README, The paper's
+    // scenes); a solid's must not (its density is its compression).
+    auto lossInOneStep = [](double delta, double solidFraction) {
+        json d = json::parse(R"({
+          "name": "melt",
+          "simulation": {"particle_spacing": 0.01, "fps": 100, "frames": 1, "gravity": [0, 0, 0]},
+          "materials": {"jelly": {"kind": "elastic", "density": 1000, "youngs_modulus": 20000,
+                                  "poisson_ratio": 0.3, "stress_operators": "sph", "conductivity": 0,
+                                  "heat_capacity": 1000, "phase_mobility": 1, "transition_temperature": 300,
+                                  "latent_heat": 1}},
+          "sources": [{"shape": "box", "min": [0, 0, 0], "max": [0.07, 0.07, 0.07], "material": "jelly"}]
+        })");
+        d["simulation"]["delta_sph"] = delta;
+        d["sources"][0]["solid_fraction"] = solidFraction;
+        d["sources"][0]["temperature"] = solidFraction > 0.5 ? 280.0 : 400.0;  // stays as it starts
+        Simulation sim(buildSetup(parseScene(d), Backend::Cpu));
+        sim.initialize();
+        const std::vector<float> x = sim.particles().downloadFloats(field::position);
+        std::vector<float> rho = sim.particles().downloadFloats(field::density);
+        std::size_t centre = 0;
+        double nearest = 1e30;
+        for (std::size_t i = 0; i < rho.size(); ++i) {
+            const double r = std::hypot(x[3 * i] - 0.035, x[3 * i + 1] - 0.035, x[3 * i + 2] - 0.035);
+            if (r < nearest) nearest = r, centre = i;
+        }
+        const uint32_t id = sim.particles().downloadWords(field::id)[centre];
+        const float before = 1.2f * rho[centre];
+        rho[centre] = before;
+        sim.particles().uploadFloats(field::density, rho);
+        sim.step(1e-6f);
+        const std::vector<uint32_t> ids = sim.particles().downloadWords(field::id);
+        const std::vector<float> after = sim.particles().downloadFloats(field::density);
+        for (std::size_t i = 0; i < ids.size(); ++i)
+            if (ids[i] == id) return double(before) - after[i];
+        return 0.0;
+    };
+    const double melt = lossInOneStep(0.1, 0.0), meltWithout = lossInOneStep(0.0, 0.0), solid = lossInOneStep(0.1, 1.0);
+    MMSIM_MEASURED("density lost in 1 us: melt " << melt << " kg/m^3 with delta-SPH, " << meltWithout
+                                                 << " without; solid " << solid << " with");
+    CHECK(melt > 0.0);
+    CHECK(std::abs(meltWithout) < 0.01 * melt);
+    CHECK(std::abs(solid) < 0.01 * melt);
+}
