@@ -52,27 +52,32 @@ MM_INLINE uint32_t cellSortKey(const GridView& g, Int3 c) {
     return linearCell(g, c);
 }
 
+/// Calls f(cell) with the linear index of every cell of the 3 x 3 x 3 block around c, clamped
+/// at the grid's faces, always in the same order.
+template <class F>
+MM_INLINE void forEachCellAround(const GridView& g, Int3 c, F&& f) {
+    const int z0 = c.z > 0 ? c.z - 1 : 0, z1 = c.z + 1 < g.dims.z ? c.z + 1 : c.z;
+    const int y0 = c.y > 0 ? c.y - 1 : 0, y1 = c.y + 1 < g.dims.y ? c.y + 1 : c.y;
+    const int x0 = c.x > 0 ? c.x - 1 : 0, x1 = c.x + 1 < g.dims.x ? c.x + 1 : c.x;
+    for (int z = z0; z <= z1; ++z)
+        for (int y = y0; y <= y1; ++y)
+            for (int x = x0; x <= x1; ++x) f(linearCell(g, Int3{x, y, z}));
+}
+
 /// Calls f(j, xij, r2) for every particle j of the grid with |x_i - x_j|^2 < radius2, the
 /// particle itself included (r2 = 0). Cells are visited in a fixed order, so every backend sums
 /// the same pairs in the same order.
 template <class F>
 MM_INLINE void forEachNeighbour(const GridView& g, const Vec3* positions, Vec3 xi, float radius2,
                                 F&& f) {
-    const Int3 c = cellOf(g, xi);
-    const int z0 = c.z > 0 ? c.z - 1 : 0, z1 = c.z + 1 < g.dims.z ? c.z + 1 : c.z;
-    const int y0 = c.y > 0 ? c.y - 1 : 0, y1 = c.y + 1 < g.dims.y ? c.y + 1 : c.y;
-    const int x0 = c.x > 0 ? c.x - 1 : 0, x1 = c.x + 1 < g.dims.x ? c.x + 1 : c.x;
-    for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) {
-                const uint32_t cell = linearCell(g, Int3{x, y, z});
-                const uint32_t end = g.cellEnd[cell];
-                for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
-                    const Vec3 xij = xi - positions[j];
-                    const float r2 = dot(xij, xij);
-                    if (r2 < radius2) f(j, xij, r2);
-                }
-            }
+    forEachCellAround(g, cellOf(g, xi), [&](uint32_t cell) {
+        const uint32_t end = g.cellEnd[cell];
+        for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
+            const Vec3 xij = xi - positions[j];
+            const float r2 = dot(xij, xij);
+            if (r2 < radius2) f(j, xij, r2);
+        }
+    });
 }
 
 }  // namespace mmsim

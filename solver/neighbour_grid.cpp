@@ -63,12 +63,7 @@ void NeighbourGrid::markOccupiedBlocks(DeviceArray<uint8_t>& occupied) const {
     parallelFor(backend_, "occupied_blocks", int(cellCount()), MM_DEVICE_LAMBDA(int c) {
         const Int3 cell{c % g.dims.x, (c / g.dims.x) % g.dims.y, c / (g.dims.x * g.dims.y)};
         bool any = false;
-        for (int z = cell.z > 0 ? cell.z - 1 : 0; z <= (cell.z + 1 < g.dims.z ? cell.z + 1 : cell.z); ++z)
-            for (int y = cell.y > 0 ? cell.y - 1 : 0; y <= (cell.y + 1 < g.dims.y ? cell.y + 1 : cell.y); ++y)
-                for (int x = cell.x > 0 ? cell.x - 1 : 0; x <= (cell.x + 1 < g.dims.x ? cell.x + 1 : cell.x); ++x) {
-                    const uint32_t k = linearCell(g, Int3{x, y, z});
-                    any |= g.cellEnd[k] > g.cellStart[k];
-                }
+        forEachCellAround(g, cell, [&](uint32_t k) { any |= g.cellEnd[k] > g.cellStart[k]; });
         out[c] = any ? 1 : 0;
     });
 }
