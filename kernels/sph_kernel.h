@@ -45,30 +45,43 @@ inline KernelParams makeKernelParams(float supportRadius, KernelShape shape = Ke
 /// and a hydrostatic tank stirs itself to 0.1 m/s within 0.4 s (README, The method, as implemented: Kernel).
 inline double defaultSupportRatio(KernelShape shape) { return shape == KernelShape::WendlandC2 ? 2.8 : 2.6; }
 
+/// Shape = kShapeOfParams reads the shape from k. The loops that dominate a step are compiled
+/// once per shape instead (kernelGradW<int(KernelShape::WendlandC2)>), which takes the shape's
+/// branch out of every pair (BENCHMARKS.md, Where a step's time goes).
+constexpr int kShapeOfParams = -1;
+
+template <int Shape>
+MM_INLINE bool isWendland(const KernelParams& k) {
+    return Shape == kShapeOfParams ? k.shape == KernelShape::WendlandC2 : Shape == int(KernelShape::WendlandC2);
+}
+
 /// The smoothing kernel W(r).
+template <int Shape = kShapeOfParams>
 MM_INLINE float kernelW(const KernelParams& k, float r) {
     const float q = r * k.invH;
     if (q >= 1.0f) return 0.0f;
     const float t = 1.0f - q;
-    if (k.shape == KernelShape::WendlandC2) return k.sigma * (t * t) * (t * t) * (1.0f + 4.0f * q);
+    if (isWendland<Shape>(k)) return k.sigma * (t * t) * (t * t) * (1.0f + 4.0f * q);
     if (q <= 0.5f) return k.sigma * (6.0f * q * q * (q - 1.0f) + 1.0f);
     return k.sigma * 2.0f * t * t * t;
 }
 
 /// dW/dr of the smoothing kernel (<= 0).
+template <int Shape = kShapeOfParams>
 MM_INLINE float kernelDWdr(const KernelParams& k, float r) {
     const float q = r * k.invH;
     if (q >= 1.0f) return 0.0f;
     const float t = 1.0f - q;
-    if (k.shape == KernelShape::WendlandC2) return -20.0f * k.sigma * k.invH * q * t * t * t;
+    if (isWendland<Shape>(k)) return -20.0f * k.sigma * k.invH * q * t * t * t;
     if (q <= 0.5f) return k.sigma * k.invH * 6.0f * q * (3.0f * q - 2.0f);
     return -k.sigma * k.invH * 6.0f * t * t;
 }
 
 /// grad_i W(x_i - x_j) for xij = x_i - x_j, r = |xij|. Zero at r = 0 (the self pair).
+template <int Shape = kShapeOfParams>
 MM_INLINE Vec3 kernelGradW(const KernelParams& k, Vec3 xij, float r) {
     if (r <= 1e-12f * k.H) return Vec3{0.0f, 0.0f, 0.0f};
-    return (kernelDWdr(k, r) / r) * xij;
+    return (kernelDWdr<Shape>(k, r) / r) * xij;
 }
 
 /// Spiky kernel value, for tests of its gradient.

@@ -141,8 +141,9 @@ struct DensityRateArgs {
 /// (kernels/solid_operators.h) instead of the first sum, and so do its walls, which the fit
 /// holds: it is exact for the bending field, and the pressure force of these pairs is its
 /// adjoint.
-/// Mixed: compiled for a scene with concentrations (a.mixture), else for pure materials.
-template <bool Mixed>
+/// Mixed: compiled for a scene with concentrations (a.mixture), else for pure materials; Shape:
+/// the kernel's shape, or kShapeOfParams (kernels/sph_kernel.h).
+template <bool Mixed, int Shape = kShapeOfParams>
 MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const auto mixture = mixtureOf<Mixed>(a.mixture);
     const Vec3 xi = a.position[i];
@@ -158,7 +159,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     float divergence = 0.0f, diffusion = 0.0f;
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;
-        const Vec3 grad = kernelGradW(a.kernel, xij, sqrtf(r2));
+        const Vec3 grad = kernelGradW<Shape>(a.kernel, xij, sqrtf(r2));
         const float rhoj = a.density[j];
         const float Vj = a.mass[j] / rhoj;
         const bool samePair = a.material[j] == a.material[i];
@@ -175,7 +176,7 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     if (a.boundary.count > 0 && !mi.quadraticFitPairs)  // the fit holds the walls of a solid's own pairs
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
-            divergence += a.boundary.volume[b] * dot(vi, kernelGradW(a.kernel, xib, sqrtf(r2)));
+            divergence += a.boundary.volume[b] * dot(vi, kernelGradW<Shape>(a.kernel, xib, sqrtf(r2)));
         });
     if (mi.quadraticFitPairs) {
         const Mat3& G = a.solidGradient[i];
@@ -244,8 +245,8 @@ MM_INLINE float artificialViscosity(float alpha, float c, float rhoMean, float h
 /// n = -sum_b V_b grad W_ib, and only where it presses: the push also has a tangential share,
 /// the walls standing in for the body's missing half of the pressure gradient (Adami et al.
 /// 2012), which is no normal load; where it resists the sliding it counts against the limit.
-/// Mixed: compiled for a scene with concentrations (a.mixture), else for pure materials.
-template <bool Mixed>
+/// Mixed and Shape: as for computeDensityRate.
+template <bool Mixed, int Shape = kShapeOfParams>
 MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const auto mixture = mixtureOf<Mixed>(a.mixture);
     const Vec3 xi = a.position[i];
@@ -262,7 +263,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
         if (r2 == 0.0f) return;  // self
         const float r = sqrtf(r2);
-        const Vec3 grad = kernelGradW(a.kernel, xij, r);
+        const Vec3 grad = kernelGradW<Shape>(a.kernel, xij, r);
         const WcsphMaterial mj = wcsphMaterialAt(j, a.material, a.materials, mixture);
         const float rhoj = a.density[j];
         const Vec3 vij = vi - a.velocity[j];
@@ -292,7 +293,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         forEachNeighbour(a.boundary.grid, a.boundary.position, xi, H2, [&](uint32_t b, Vec3 xib, float r2) {
             if (r2 == 0.0f) return;
             const float r = sqrtf(r2);
-            const Vec3 grad = kernelGradW(a.kernel, xib, r);
+            const Vec3 grad = kernelGradW<Shape>(a.kernel, xib, r);
             const float rhob = mi.restDensity * a.boundary.densityRatio[b];
             const float Pi = artificialViscosity(a.boundary.viscosity[b], mi.soundSpeed, 0.5f * (rhoi + rhob), h,
                                                  vi, xib, r2);
@@ -333,14 +334,17 @@ struct WallPressureArgs {
 /// and its density ratio (p_b / B + 1)^(1/gamma) through the Tait equation with the neighbours'
 /// mean stiffness and mean 1 / gamma. A wall pushes but never pulls: p_b >= 0, also against a solid in tension.
 /// Without neighbours the wall is at rest: p_b = 0, ratio 1.
+/// Mixed and Shape: as for computeDensityRate.
+template <bool Mixed, int Shape = kShapeOfParams>
 MM_INLINE void extrapolateWallPressure(int b, const WallPressureArgs& a) {
+    const auto mixture = mixtureOf<Mixed>(a.mixture);
     const Vec3 xb = a.boundary.position[b];
     const float H2 = a.kernel.H * a.kernel.H;
     float sumW = 0.0f, sumP = 0.0f, sumB = 0.0f, sumInvGamma = 0.0f;
     Vec3 sumRhoR{0.0f, 0.0f, 0.0f};
     forEachNeighbour(a.grid, a.position, xb, H2, [&](uint32_t f, Vec3 xbf, float r2) {
-        const float w = kernelW(a.kernel, sqrtf(r2));
-        const WcsphMaterial m = wcsphMaterialAt(f, a.material, a.materials, a.mixture);
+        const float w = kernelW<Shape>(a.kernel, sqrtf(r2));
+        const WcsphMaterial m = wcsphMaterialAt(f, a.material, a.materials, mixture);
         sumW += w;
         sumP += a.pressure[f] * w;
         sumB += m.taitStiffness * w;

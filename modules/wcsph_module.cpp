@@ -7,6 +7,36 @@
 
 namespace mmsim {
 
+namespace {
+template <bool Mixed, int Shape>
+void densityRatePass(Backend backend, int n, const DensityRateArgs& rate) {
+    parallelFor<4>(backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate<Mixed, Shape>(i, rate); });
+}
+
+template <bool Mixed, int Shape>
+void forcePass(Backend backend, int n, const ForceArgs& args) {
+    parallelFor(backend, "wcsph_forces", n, MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration<Mixed, Shape>(i, args); });
+}
+
+template <bool Mixed, int Shape>
+void wallPressurePass(Backend backend, int n, const WallPressureArgs& wall) {
+    parallelFor(backend, "wcsph_wall_pressure", n, MM_DEVICE_LAMBDA(int b) { extrapolateWallPressure<Mixed, Shape>(b, wall); });
+}
+
+constexpr int kCubic = int(KernelShape::CubicSpline), kWendland = int(KernelShape::WendlandC2);
+// [mixed][Wendland C2]
+constexpr void (*densityRatePasses[2][2])(Backend, int, const DensityRateArgs&) = {
+    {densityRatePass<false, kCubic>, densityRatePass<false, kWendland>},
+    {densityRatePass<true, kCubic>, densityRatePass<true, kWendland>}};
+constexpr void (*forcePasses[2][2])(Backend, int, const ForceArgs&) = {
+    {forcePass<false, kCubic>, forcePass<false, kWendland>}, {forcePass<true, kCubic>, forcePass<true, kWendland>}};
+constexpr void (*wallPressurePasses[2][2])(Backend, int, const WallPressureArgs&) = {
+    {wallPressurePass<false, kCubic>, wallPressurePass<false, kWendland>},
+    {wallPressurePass<true, kCubic>, wallPressurePass<true, kWendland>}};
+
+int wendland(const StepContext& ctx) { return ctx.kernel.shape == KernelShape::WendlandC2 ? 1 : 0; }
+}  // namespace
+
 WcsphModule::WcsphModule(Backend backend, const std::vector<WcsphMaterial>& materials)
     : materials_(backend, 0), newRate_(backend, 0) {
     materials_.upload(materials);
@@ -22,13 +52,11 @@ void WcsphModule::computeState(StepContext& ctx) {
                          mixtureIn(p), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity,
                          p.find<Mat3>(field::solidVelocityGradient), p.find<float>(field::phase),
                          newRate_.data()};
-    // Each loop is compiled twice, with the mixtures' blends (23) and without them for a scene of
-    // pure materials (BENCHMARKS.md, Where a step's time goes). The cap takes the mixed density
-    // rate from 72 registers to 64 without spills, four blocks an SM; the pure one needs 56.
-    if (rate.mixture.concentration)
-        parallelFor<4>(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate<true>(i, rate); });
-    else
-        parallelFor<4>(ctx.backend, "wcsph_density_rate", n, MM_DEVICE_LAMBDA(int i) { computeDensityRate<false>(i, rate); });
+    // Each neighbour loop is compiled four times: with the mixtures' blends (23) and without
+    // them for a scene of pure materials, and for each kernel shape (BENCHMARKS.md, Where a step's time
+    // goes). The cap takes the mixed density rate from 72 registers to 64 without spills, four
+    // blocks an SM; the pure one needs 56.
+    densityRatePasses[rate.mixture.concentration != nullptr][wendland(ctx)](ctx.backend, n, rate);
 
     float* density = p.get<float>(field::density);
     const float* newRate = newRate_.data();
@@ -44,8 +72,7 @@ void WcsphModule::computeState(StepContext& ctx) {
 
     WallPressureArgs wall{ctx.boundary, rate.position, density, pressure, material,
                           materials, mixture, ctx.grid, ctx.kernel, ctx.gravity};
-    parallelFor(ctx.backend, "wcsph_wall_pressure", ctx.boundary.count,
-                MM_DEVICE_LAMBDA(int b) { extrapolateWallPressure(b, wall); });
+    wallPressurePasses[mixture.concentration != nullptr][wendland(ctx)](ctx.backend, ctx.boundary.count, wall);
 }
 
 void WcsphModule::addForces(StepContext& ctx) {
@@ -54,10 +81,7 @@ void WcsphModule::addForces(StepContext& ctx) {
                    p.get<float>(field::density), p.get<float>(field::pressure), p.get<uint32_t>(field::material),
                    materials_.data(), mixtureIn(p), p.find<float>(field::phase), ctx.grid, ctx.boundary, ctx.kernel, ctx.gravity, ctx.dt,
                    p.get<Vec3>(field::acceleration)};
-    if (args.mixture.concentration)
-        parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration<true>(i, args); });
-    else
-        parallelFor(ctx.backend, "wcsph_forces", p.size(), MM_DEVICE_LAMBDA(int i) { computeFluidAcceleration<false>(i, args); });
+    forcePasses[args.mixture.concentration != nullptr][wendland(ctx)](ctx.backend, p.size(), args);
 }
 
 Module::StepBound WcsphModule::maxTimeStep(const StepContext& ctx) const {
