@@ -52,16 +52,23 @@ MM_INLINE uint32_t cellSortKey(const GridView& g, Int3 c) {
     return linearCell(g, c);
 }
 
+/// Calls f(cell) with the linear index of every cell from lo to hi (inclusive, each axis),
+/// z outermost, x innermost.
+template <class F>
+MM_INLINE void forEachCellIn(const GridView& g, Int3 lo, Int3 hi, F&& f) {
+    for (int z = lo.z; z <= hi.z; ++z)
+        for (int y = lo.y; y <= hi.y; ++y)
+            for (int x = lo.x; x <= hi.x; ++x) f(linearCell(g, Int3{x, y, z}));
+}
+
 /// Calls f(cell) with the linear index of every cell of the 3 x 3 x 3 block around c, clamped
 /// at the grid's faces, always in the same order.
 template <class F>
 MM_INLINE void forEachCellAround(const GridView& g, Int3 c, F&& f) {
-    const int z0 = c.z > 0 ? c.z - 1 : 0, z1 = c.z + 1 < g.dims.z ? c.z + 1 : c.z;
-    const int y0 = c.y > 0 ? c.y - 1 : 0, y1 = c.y + 1 < g.dims.y ? c.y + 1 : c.y;
-    const int x0 = c.x > 0 ? c.x - 1 : 0, x1 = c.x + 1 < g.dims.x ? c.x + 1 : c.x;
-    for (int z = z0; z <= z1; ++z)
-        for (int y = y0; y <= y1; ++y)
-            for (int x = x0; x <= x1; ++x) f(linearCell(g, Int3{x, y, z}));
+    forEachCellIn(g, Int3{c.x > 0 ? c.x - 1 : 0, c.y > 0 ? c.y - 1 : 0, c.z > 0 ? c.z - 1 : 0},
+                  Int3{c.x + 1 < g.dims.x ? c.x + 1 : c.x, c.y + 1 < g.dims.y ? c.y + 1 : c.y,
+                       c.z + 1 < g.dims.z ? c.z + 1 : c.z},
+                  f);
 }
 
 /// Calls f(j, xij, r2) for every particle j of the grid with |x_i - x_j|^2 < radius2, the
@@ -71,6 +78,23 @@ template <class F>
 MM_INLINE void forEachNeighbour(const GridView& g, const Vec3* positions, Vec3 xi, float radius2,
                                 F&& f) {
     forEachCellAround(g, cellOf(g, xi), [&](uint32_t cell) {
+        const uint32_t end = g.cellEnd[cell];
+        for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
+            const Vec3 xij = xi - positions[j];
+            const float r2 = dot(xij, xij);
+            if (r2 < radius2) f(j, xij, r2);
+        }
+    });
+}
+
+/// forEachNeighbour that visits only the cells the cube of side 2 sqrt(radius2) around xi
+/// overlaps. For a radius below the cell edge that is one or two cells per axis, not three, a
+/// subset of forEachNeighbour's block in its order: the same pairs come in the same order.
+template <class F>
+MM_INLINE void forEachNeighbourWithin(const GridView& g, const Vec3* positions, Vec3 xi, float radius2, F&& f) {
+    const float radius = sqrtf(radius2);
+    const Vec3 reach{radius, radius, radius};
+    forEachCellIn(g, cellOf(g, xi - reach), cellOf(g, xi + reach), [&](uint32_t cell) {
         const uint32_t end = g.cellEnd[cell];
         for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
             const Vec3 xij = xi - positions[j];

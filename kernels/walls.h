@@ -55,7 +55,9 @@ MM_INLINE void keepOutOfWalls(int i, Vec3* position, Vec3* velocity, const Bound
         const Vec3 x = position[i];
         bool inside = false;
         Vec3 c{0.0f, 0.0f, 0.0f};
-        forEachNeighbour(walls.grid, walls.position, x, 0.75f * spacing * spacing, [&](uint32_t b, Vec3 d, float) {
+        // Within the half diagonal of a cell, the farthest a centre inside it can be; both
+        // searches reach less than a grid cell (H), so they visit only the cells they overlap.
+        forEachNeighbourWithin(walls.grid, walls.position, x, 0.75f * spacing * spacing, [&](uint32_t b, Vec3 d, float) {
             if (!inside && fabsf(d.x) < half && fabsf(d.y) < half && fabsf(d.z) < half) {  // d = x - x_b
                 inside = true;
                 c = walls.position[b];
@@ -64,7 +66,7 @@ MM_INLINE void keepOutOfWalls(int i, Vec3* position, Vec3* velocity, const Bound
         if (!inside) return;
         // Faces covered by a neighbouring cell, bit 2k for -axis k, 2k + 1 for +axis k.
         int covered = 0;
-        forEachNeighbour(walls.grid, walls.position, c, 1.21f * spacing * spacing, [&](uint32_t, Vec3 d, float r2) {
+        forEachNeighbourWithin(walls.grid, walls.position, c, 1.21f * spacing * spacing, [&](uint32_t, Vec3 d, float r2) {
             if (r2 < 0.81f * spacing * spacing) return;  // c itself (or a duplicate)
             for (int k = 0; k < 3; ++k)
                 if (fabsf(at(d, k)) > 0.9f * spacing && r2 - at(d, k) * at(d, k) < 0.01f * spacing * spacing)
