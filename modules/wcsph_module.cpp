@@ -53,9 +53,9 @@ void WcsphModule::computeState(StepContext& ctx) {
                          p.find<Mat3>(field::solidVelocityGradient), p.find<float>(field::phase),
                          newRate_.data()};
     // Each neighbour loop is compiled four times: with the mixtures' blends (23) and without
-    // them for a scene of pure materials, and for each kernel shape (BENCHMARKS.md, Where a step's time
-    // goes). The cap takes the mixed density rate from 72 registers to 64 without spills, four
-    // blocks an SM; the pure one needs 56.
+    // them for a scene of pure materials, and for each kernel shape (BENCHMARKS.md, Where a
+    // step's time goes). The cap takes the mixed density rate from 72 registers to 64 without
+    // spills, four blocks an SM; the pure one needs 56.
     densityRatePasses[rate.mixture.concentration != nullptr][wendland(ctx)](ctx.backend, n, rate);
 
     float* density = p.get<float>(field::density);
