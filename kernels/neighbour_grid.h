@@ -71,20 +71,26 @@ MM_INLINE void forEachCellAround(const GridView& g, Int3 c, F&& f) {
                   f);
 }
 
+/// Calls f(j, xij, r2) for every particle j of one cell with |x_i - x_j|^2 < radius2.
+template <class F>
+MM_INLINE void forEachParticleInCell(const GridView& g, const Vec3* positions, uint32_t cell, Vec3 xi,
+                                     float radius2, F& f) {
+    const uint32_t end = g.cellEnd[cell];
+    for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
+        const Vec3 xij = xi - positions[j];
+        const float r2 = dot(xij, xij);
+        if (r2 < radius2) f(j, xij, r2);
+    }
+}
+
 /// Calls f(j, xij, r2) for every particle j of the grid with |x_i - x_j|^2 < radius2, the
 /// particle itself included (r2 = 0). Cells are visited in a fixed order, so every backend sums
 /// the same pairs in the same order.
 template <class F>
 MM_INLINE void forEachNeighbour(const GridView& g, const Vec3* positions, Vec3 xi, float radius2,
                                 F&& f) {
-    forEachCellAround(g, cellOf(g, xi), [&](uint32_t cell) {
-        const uint32_t end = g.cellEnd[cell];
-        for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
-            const Vec3 xij = xi - positions[j];
-            const float r2 = dot(xij, xij);
-            if (r2 < radius2) f(j, xij, r2);
-        }
-    });
+    forEachCellAround(g, cellOf(g, xi),
+                      [&](uint32_t cell) { forEachParticleInCell(g, positions, cell, xi, radius2, f); });
 }
 
 /// forEachNeighbour that visits only the cells the cube of side 2 sqrt(radius2) around xi
@@ -94,14 +100,8 @@ template <class F>
 MM_INLINE void forEachNeighbourWithin(const GridView& g, const Vec3* positions, Vec3 xi, float radius2, F&& f) {
     const float radius = sqrtf(radius2);
     const Vec3 reach{radius, radius, radius};
-    forEachCellIn(g, cellOf(g, xi - reach), cellOf(g, xi + reach), [&](uint32_t cell) {
-        const uint32_t end = g.cellEnd[cell];
-        for (uint32_t j = g.cellStart[cell]; j < end; ++j) {
-            const Vec3 xij = xi - positions[j];
-            const float r2 = dot(xij, xij);
-            if (r2 < radius2) f(j, xij, r2);
-        }
-    });
+    forEachCellIn(g, cellOf(g, xi - reach), cellOf(g, xi + reach),
+                  [&](uint32_t cell) { forEachParticleInCell(g, positions, cell, xi, radius2, f); });
 }
 
 }  // namespace mmsim
