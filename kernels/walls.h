@@ -13,8 +13,8 @@ struct BoundaryView {
     float* pressure;         // p_b, extrapolated from the fluid each step (Pa)
     float* densityRatio;     // rho_b / rho0 from p_b through the Tait equation
     GridView grid;
-    const uint8_t* nearWall;  // per cell of the grid: 1 where its block of 3 x 3 x 3 cells holds
-                              // a wall particle (NeighbourGrid::markOccupiedBlocks); may be null
+    const uint8_t* nearWall;  // per cell of the grid: 1 where a wall particle's lattice cell
+                              // overlaps it (NeighbourGrid::markCellsTouchedByCubes); may be null
     int count;
 };
 
@@ -48,7 +48,7 @@ MM_INLINE Vec3 wallFriction(Vec3 normalPush, Vec3 velocity, float mu, float dt,
 /// walls' pressure (Adami et al. 2012) did not stop in time. A cell with no open face (deep
 /// inside a wall) keeps its particle: it has no near way out.
 MM_INLINE void keepOutOfWalls(int i, Vec3* position, Vec3* velocity, const BoundaryView& walls, float spacing) {
-    // The search below visits the same block of cells: where it holds no wall, nothing to do.
+    // A centre in a grid cell that no wall's lattice cell overlaps is inside none of them.
     if (walls.nearWall && !walls.nearWall[linearCell(walls.grid, cellOf(walls.grid, position[i]))]) return;
     const float half = 0.5f * spacing;
     for (int pass = 0; pass < 2; ++pass) {  // the second for a centre left on an edge by rounding

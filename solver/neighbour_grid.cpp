@@ -56,14 +56,31 @@ int NeighbourGrid::moveOutsideToEnd(ParticleStore& store, Vec3 lower, Vec3 upper
     return out;
 }
 
-void NeighbourGrid::markOccupiedBlocks(DeviceArray<uint8_t>& occupied) const {
-    occupied.resize(std::size_t(cellCount()));
+void NeighbourGrid::markCellsTouchedByCubes(const ParticleStore& store, float half,
+                                            DeviceArray<uint8_t>& touched) const {
+    touched.resize(std::size_t(cellCount()));
     const GridView g = view();
-    uint8_t* out = occupied.data();
-    parallelFor(backend_, "occupied_blocks", int(cellCount()), MM_DEVICE_LAMBDA(int c) {
-        const Int3 cell{c % g.dims.x, (c / g.dims.x) % g.dims.y, c / (g.dims.x * g.dims.y)};
+    const float cell = cellSize_;
+    uint8_t* out = touched.data();
+    const Vec3* positions = store.get<Vec3>(field::position);
+    // A margin of 1e-3 cube sides: a cube that only meets the cell in rounding counts.
+    const float reach = half * 1.001f;
+    parallelFor(backend_, "cells_touched", int(cellCount()), MM_DEVICE_LAMBDA(int c) {
+        const Int3 k{c % g.dims.x, (c / g.dims.x) % g.dims.y, c / (g.dims.x * g.dims.y)};
+        const float inf = INFINITY;
+        const Vec3 lo{k.x > 0 ? g.origin.x + k.x * cell : -inf, k.y > 0 ? g.origin.y + k.y * cell : -inf,
+                      k.z > 0 ? g.origin.z + k.z * cell : -inf};
+        const Vec3 hi{k.x + 1 < g.dims.x ? g.origin.x + (k.x + 1) * cell : inf,
+                      k.y + 1 < g.dims.y ? g.origin.y + (k.y + 1) * cell : inf,
+                      k.z + 1 < g.dims.z ? g.origin.z + (k.z + 1) * cell : inf};
         bool any = false;
-        forEachCellAround(g, cell, [&](uint32_t k) { any |= g.cellEnd[k] > g.cellStart[k]; });
+        forEachCellAround(g, k, [&](uint32_t n) {
+            for (uint32_t b = g.cellStart[n]; b < g.cellEnd[n]; ++b) {
+                const Vec3 p = positions[b];
+                any |= p.x - reach < hi.x && p.x + reach > lo.x && p.y - reach < hi.y && p.y + reach > lo.y &&
+                       p.z - reach < hi.z && p.z + reach > lo.z;
+            }
+        });
         out[c] = any ? 1 : 0;
     });
 }

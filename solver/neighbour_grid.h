@@ -20,9 +20,10 @@ public:
     /// until the next sortAndBuild.
     int moveOutsideToEnd(ParticleStore& store, Vec3 lower, Vec3 upper);
 
-    /// occupied[c] = 1 where the block of 3 x 3 x 3 cells around cell c (clamped at the grid's
-    /// faces, as forEachNeighbour visits it) holds a particle, else 0; after sortAndBuild.
-    void markOccupiedBlocks(DeviceArray<uint8_t>& occupied) const;
+    /// touched[c] = 1 where the cube of half side `half` around some particle of `store` (the
+    /// one sorted last) overlaps cell c, else 0. A border cell reaches out to infinity, as cellOf
+    /// clamps the points outside the grid into it. Needs half < the cell edge.
+    void markCellsTouchedByCubes(const ParticleStore& store, float half, DeviceArray<uint8_t>& touched) const;
 
     GridView view() const;
     long long cellCount() const { return (long long)dims_.x * dims_.y * dims_.z; }

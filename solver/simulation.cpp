@@ -168,7 +168,8 @@ void Simulation::computeRatesAndForces(StepContext& ctx) {
 void Simulation::initialize() {
     if (boundary_.size() > 0) {
         boundaryGrid_.sortAndBuild(boundary_);
-        boundaryGrid_.markOccupiedBlocks(nearWall_);  // the walls are static
+        // The walls are static; their lattice cells are what keepOutOfWalls looks for.
+        boundaryGrid_.markCellsTouchedByCubes(boundary_, 0.5f * particleSpacing_, nearWall_);
     }
     grid_.sortAndBuild(particles_);
     StepContext ctx = context(0.0f);

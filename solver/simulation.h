@@ -153,7 +153,7 @@ private:
     DeviceArray<float> restDensity_;                   // per material, kg/m^3
     std::vector<float> shearModulus_;                  // per material, Pa; 0 for liquids
     DeviceArray<float> speed_, accel_, compression_;  // per-step reduction inputs
-    DeviceArray<uint8_t> nearWall_;                    // per cell: a wall within its block
+    DeviceArray<uint8_t> nearWall_;                    // per cell: a wall's lattice cell overlaps it
     double time_ = 0.0;
     StepStats stats_;
 };

@@ -2,6 +2,9 @@
 // x and z in [0, 5], y in [-3, 0]: a centre inside a cell leaves through the nearest face that
 // no other cell covers and loses its velocity into the wall; others are left as they are.
 // And a solid's Coulomb friction against walls (wallFriction) on given pushes.
+#include <algorithm>
+#include <random>
+
 #include <catch2/catch.hpp>
 
 #include "kernels/walls.h"
@@ -15,21 +18,40 @@ struct Moved {
     Vec3 x, v;
 };
 
+// The wall block on its grid, with the cells its lattice cells touch marked as the solver does.
+struct WallBlock {
+    ParticleStore store = test::storeOfPoints(Backend::Cpu, latticeCentres());
+    NeighbourGrid grid{Backend::Cpu, Vec3{-2.0f, -5.0f, -2.0f}, Vec3{7.0f, 3.0f, 7.0f}, 1.5f};
+    DeviceArray<uint8_t> touched{Backend::Cpu, 0};
+
+    static std::vector<Vec3> latticeCentres() {
+        std::vector<Vec3> cells;
+        for (int i = 0; i < 5; ++i)
+            for (int j = 0; j < 3; ++j)
+                for (int k = 0; k < 5; ++k) cells.push_back(Vec3{i + 0.5f, j - 2.5f, k + 0.5f});
+        return cells;
+    }
+    WallBlock() {
+        grid.sortAndBuild(store);
+        grid.markCellsTouchedByCubes(store, 0.5f, touched);
+    }
+    BoundaryView view(bool withFlags) const {
+        BoundaryView walls{};
+        walls.position = store.get<Vec3>(field::position);
+        walls.grid = grid.view();
+        walls.nearWall = withFlags ? touched.data() : nullptr;
+        walls.count = store.size();
+        return walls;
+    }
+};
+
 Moved afterGuard(Vec3 x, Vec3 v) {
-    std::vector<Vec3> cells;
-    for (int i = 0; i < 5; ++i)
-        for (int j = 0; j < 3; ++j)
-            for (int k = 0; k < 5; ++k) cells.push_back(Vec3{i + 0.5f, j - 2.5f, k + 0.5f});
-    ParticleStore store = test::storeOfPoints(Backend::Cpu, cells);
-    NeighbourGrid grid(Backend::Cpu, Vec3{-2.0f, -5.0f, -2.0f}, Vec3{7.0f, 3.0f, 7.0f}, 1.5f);
-    grid.sortAndBuild(store);
-    BoundaryView walls{};
-    walls.position = store.get<Vec3>(field::position);
-    walls.grid = grid.view();
-    walls.count = int(cells.size());
-    keepOutOfWalls(0, &x, &v, walls, 1.0f);
+    static const WallBlock block;
+    keepOutOfWalls(0, &x, &v, block.view(false), 1.0f);
     return Moved{x, v};
 }
+
+bool same(Vec3 a, Vec3 b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
 
 void checkClose(Vec3 got, Vec3 want) {
     CHECK(got.x == Approx(want.x).margin(1e-6));
@@ -67,6 +89,30 @@ TEST_CASE("a centre outside the walls, or deep inside them, is left alone", "[un
     m = afterGuard(Vec3{2.4f, -1.5f, 2.6f}, Vec3{0.0f, -3.0f, 0.0f});
     checkClose(m.x, Vec3{2.4f, -1.5f, 2.6f});
     checkClose(m.v, Vec3{0.0f, -3.0f, 0.0f});
+}
+
+TEST_CASE("the cells the walls touch hold every centre that the walls move", "[unit][wall]") {
+    // With the flags, centres in unmarked cells skip the search: the same result for points
+    // inside, near and outside the block, and beyond the grid (clamped into its border cells).
+    const WallBlock block;
+    std::mt19937 random(7);
+    std::uniform_real_distribution<float> ux(-3.0f, 8.0f), uy(-6.0f, 4.0f);
+    int moved = 0;
+    for (int n = 0; n < 20000; ++n) {
+        const Vec3 x0{ux(random), uy(random), ux(random)}, v0{1.0f, -1.0f, 0.5f};
+        Vec3 x = x0, v = v0, xf = x0, vf = v0;
+        keepOutOfWalls(0, &x, &v, block.view(false), 1.0f);
+        keepOutOfWalls(0, &xf, &vf, block.view(true), 1.0f);
+        moved += !same(x, x0);
+        REQUIRE(same(xf, x));
+        REQUIRE(same(vf, v));
+    }
+    CHECK(moved > 800);  // the block is 75 of the 1,210 cubic units sampled, 66 of them movable: ~1,090
+    // Cells far from the block are not marked: the flags skip work.
+    const std::vector<uint8_t> flags = block.touched.download();
+    const long long marked = std::count(flags.begin(), flags.end(), uint8_t(1));
+    CHECK(marked > 0);
+    CHECK(marked < block.grid.cellCount() / 2);
 }
 
 TEST_CASE("a solid's Coulomb limit counts the walls' push that already resists the sliding", "[unit][wall]") {
