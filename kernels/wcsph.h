@@ -76,13 +76,13 @@ MM_INLINE float taitPressure(const WcsphMaterial& m, float rho, float floor) {
 /// (a melt that spread would otherwise bank a dilation that pulls hard once it sets); the
 /// liquid's viscosity weighed by 1 - eta.
 MM_INLINE float pressureFloorOf(const WcsphMaterial& m, const float* solidFraction, uint32_t i) {
-    return m.changesPhase && solidFraction ? solidFraction[i] * m.pressureFloor : m.pressureFloor;
+    return solidFraction && m.changesPhase ? solidFraction[i] * m.pressureFloor : m.pressureFloor;
 }
 MM_INLINE float densityFloorOf(const WcsphMaterial& m, const float* solidFraction, uint32_t i) {
-    return m.changesPhase && solidFraction ? (1.0f - solidFraction[i]) * m.restDensity : m.densityFloor;
+    return solidFraction && m.changesPhase ? (1.0f - solidFraction[i]) * m.restDensity : m.densityFloor;
 }
 MM_INLINE float viscosityOf(const WcsphMaterial& m, const float* solidFraction, uint32_t i) {
-    return m.changesPhase && solidFraction ? (1.0f - solidFraction[i]) * m.kinematicViscosity : m.kinematicViscosity;
+    return solidFraction && m.changesPhase ? (1.0f - solidFraction[i]) * m.kinematicViscosity : m.kinematicViscosity;
 }
 
 /// B = rho0 c0^2 / gamma, so that the Tait bulk modulus at rest, rho0 c0^2, has sound speed c0.
@@ -149,12 +149,13 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
     const Vec3 xi = a.position[i];
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
+    const uint32_t materialI = a.material[i];
     const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, mixture);
     const float ratioi = rhoi / mi.restDensity;
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
     const float hydrostatic = mi.restDensity / (mi.soundSpeed * mi.soundSpeed);
-    const bool melts = mi.changesPhase && a.solidFraction;
+    const bool melts = a.solidFraction && mi.changesPhase;
     const float liquidi = melts ? 1.0f - a.solidFraction[i] : 1.0f;
     float divergence = 0.0f, diffusion = 0.0f;
     forEachNeighbour(a.grid, a.position, xi, H2, [&](uint32_t j, Vec3 xij, float r2) {
@@ -162,10 +163,12 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const Vec3 grad = kernelGradW<Shape>(a.kernel, xij, sqrtf(r2));
         const float rhoj = a.density[j];
         const float Vj = a.mass[j] / rhoj;
-        const bool samePair = a.material[j] == a.material[i];
+        const uint32_t materialJ = a.material[j];
+        const bool samePair = materialJ == materialI;
         if (!(samePair && mi.quadraticFitPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
-        const float ratioj =
-            rhoj / mixedProperty(mixture, a.material, a.materials, j, [](const WcsphMaterial& m) { return m.restDensity; });
+        const float ratioj = rhoj / (mixture.concentration ? mixedProperty(mixture, a.material, a.materials, j,
+                                                                           [](const WcsphMaterial& m) { return m.restDensity; })
+                                                           : a.materials[materialJ].restDensity);
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
         if (samePair) {
@@ -253,6 +256,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
     const Vec3 vi = a.velocity[i];
     const float rhoi = a.density[i];
     const float pi = a.pressure[i];
+    const uint32_t materialI = a.material[i];
     const WcsphMaterial mi = wcsphMaterialAt(uint32_t(i), a.material, a.materials, mixture);
     const float h = 0.5f * a.kernel.H;
     const float H2 = a.kernel.H * a.kernel.H;
@@ -264,6 +268,7 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         if (r2 == 0.0f) return;  // self
         const float r = sqrtf(r2);
         const Vec3 grad = kernelGradW<Shape>(a.kernel, xij, r);
+        const uint32_t materialJ = a.material[j];
         const WcsphMaterial mj = wcsphMaterialAt(j, a.material, a.materials, mixture);
         const float rhoj = a.density[j];
         const Vec3 vij = vi - a.velocity[j];
@@ -274,15 +279,16 @@ MM_INLINE void computeFluidAcceleration(int i, const ForceArgs& a) {
         // Pairs of two materials take (p_i + p_j) / (rho_i rho_j), which conserves momentum
         // as well and does not weigh the light side's pressure by the density ratio
         // (Colagrossi & Landrini 2003).
-        const bool sameMaterial = a.material[j] == a.material[i];
+        const bool sameMaterial = materialJ == materialI;
         const bool solidPair = mi.quadraticFitPairs && sameMaterial;
         const float pressureTerm = solidPair      ? 0.0f
                                    : sameMaterial ? pri + a.pressure[j] / (rhoj * rhoj)
                                                   : (pi + a.pressure[j]) / (rhoi * rhoj);
-        acc -= (a.mass[j] * (pressureTerm + Pi)) * grad;
+        const float massj = a.mass[j];
+        acc -= (massj * (pressureTerm + Pi)) * grad;
         const float nu = nui + viscosityOf(mj, a.solidFraction, j);
         if (nu > 0.0f)
-            acc += (a.mass[j] / rhoj * nu * dot(xij, grad) / (r2 + 0.01f * h * h)) * vij;
+            acc += (massj / rhoj * nu * dot(xij, grad) / (r2 + 0.01f * h * h)) * vij;
     });
     if (a.boundary.count > 0) {
         Vec3 push{0.0f, 0.0f, 0.0f}, normal{0.0f, 0.0f, 0.0f};
