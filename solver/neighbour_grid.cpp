@@ -63,8 +63,13 @@ void NeighbourGrid::markCellsTouchedByCubes(const ParticleStore& store, float ha
     const float cell = cellSize_;
     uint8_t* out = touched.data();
     const Vec3* positions = store.get<Vec3>(field::position);
-    // A margin of 1e-3 cube sides: a cube that only meets the cell in rounding counts.
-    const float reach = half * 1.001f;
+    // A margin, so that a cube that meets the cell only in rounding counts: 1e-3 of its half
+    // side, and a few float steps of the grid's largest coordinate (cellOf's floor may put a
+    // point that far outside the box into the cell).
+    const Vec3 far = origin_ + cellSize_ * Vec3{float(dims_.x), float(dims_.y), float(dims_.z)};
+    const float extent = std::max({std::fabs(origin_.x), std::fabs(origin_.y), std::fabs(origin_.z), std::fabs(far.x),
+                                   std::fabs(far.y), std::fabs(far.z)});
+    const float reach = half * 1.001f + 1e-6f * extent;
     parallelFor(backend_, "cells_touched", int(cellCount()), MM_DEVICE_LAMBDA(int c) {
         const Int3 k{c % g.dims.x, (c / g.dims.x) % g.dims.y, c / (g.dims.x * g.dims.y)};
         const float inf = INFINITY;

@@ -18,20 +18,24 @@ struct Moved {
     Vec3 x, v;
 };
 
-// The wall block on its grid, with the cells its lattice cells touch marked as the solver does.
+// The wall block on its grid, moved by `offset`, with the cells its lattice cells touch marked
+// as the solver does.
 struct WallBlock {
-    ParticleStore store = test::storeOfPoints(Backend::Cpu, latticeCentres());
-    NeighbourGrid grid{Backend::Cpu, Vec3{-2.0f, -5.0f, -2.0f}, Vec3{7.0f, 3.0f, 7.0f}, 1.5f};
+    Vec3 offset;
+    ParticleStore store;
+    NeighbourGrid grid;
     DeviceArray<uint8_t> touched{Backend::Cpu, 0};
 
-    static std::vector<Vec3> latticeCentres() {
+    static std::vector<Vec3> latticeCentres(Vec3 offset) {
         std::vector<Vec3> cells;
         for (int i = 0; i < 5; ++i)
             for (int j = 0; j < 3; ++j)
-                for (int k = 0; k < 5; ++k) cells.push_back(Vec3{i + 0.5f, j - 2.5f, k + 0.5f});
+                for (int k = 0; k < 5; ++k) cells.push_back(Vec3{i + 0.5f, j - 2.5f, k + 0.5f} + offset);
         return cells;
     }
-    WallBlock() {
+    explicit WallBlock(Vec3 offset = Vec3{0.0f, 0.0f, 0.0f})
+        : offset(offset), store(test::storeOfPoints(Backend::Cpu, latticeCentres(offset))),
+          grid(Backend::Cpu, Vec3{-2.0f, -5.0f, -2.0f} + offset, Vec3{7.0f, 3.0f, 7.0f} + offset, 1.5f) {
         grid.sortAndBuild(store);
         grid.markCellsTouchedByCubes(store, 0.5f, touched);
     }
@@ -93,26 +97,29 @@ TEST_CASE("a centre outside the walls, or deep inside them, is left alone", "[un
 
 TEST_CASE("the cells the walls touch hold every centre that the walls move", "[unit][wall]") {
     // With the flags, centres in unmarked cells skip the search: the same result for points
-    // inside, near and outside the block, and beyond the grid (clamped into its border cells).
-    const WallBlock block;
-    std::mt19937 random(7);
-    std::uniform_real_distribution<float> ux(-3.0f, 8.0f), uy(-6.0f, 4.0f);
-    int moved = 0;
-    for (int n = 0; n < 20000; ++n) {
-        const Vec3 x0{ux(random), uy(random), ux(random)}, v0{1.0f, -1.0f, 0.5f};
-        Vec3 x = x0, v = v0, xf = x0, vf = v0;
-        keepOutOfWalls(0, &x, &v, block.view(false), 1.0f);
-        keepOutOfWalls(0, &xf, &vf, block.view(true), 1.0f);
-        moved += !same(x, x0);
-        REQUIRE(same(xf, x));
-        REQUIRE(same(vf, v));
+    // inside, near and outside the block, and beyond the grid (clamped into its border cells);
+    // also far from the origin, where cellOf's rounding is coarse (1e3 m: float steps of 6e-5).
+    for (const Vec3 offset : {Vec3{0.0f, 0.0f, 0.0f}, Vec3{1000.0f, -700.0f, 1300.0f}}) {
+        const WallBlock block(offset);
+        std::mt19937 random(7);
+        std::uniform_real_distribution<float> ux(-3.0f, 8.0f), uy(-6.0f, 4.0f);
+        int moved = 0;
+        for (int n = 0; n < 20000; ++n) {
+            const Vec3 x0 = Vec3{ux(random), uy(random), ux(random)} + offset, v0{1.0f, -1.0f, 0.5f};
+            Vec3 x = x0, v = v0, xf = x0, vf = v0;
+            keepOutOfWalls(0, &x, &v, block.view(false), 1.0f);
+            keepOutOfWalls(0, &xf, &vf, block.view(true), 1.0f);
+            moved += !same(x, x0);
+            REQUIRE(same(xf, x));
+            REQUIRE(same(vf, v));
+        }
+        CHECK(moved > 800);  // the block is 75 of the 1,210 cubic units sampled, 66 of them movable: ~1,090
+        // Cells far from the block are not marked: the flags skip work.
+        const std::vector<uint8_t> flags = block.touched.download();
+        const long long marked = std::count(flags.begin(), flags.end(), uint8_t(1));
+        CHECK(marked > 0);
+        CHECK(marked < block.grid.cellCount() / 2);
     }
-    CHECK(moved > 800);  // the block is 75 of the 1,210 cubic units sampled, 66 of them movable: ~1,090
-    // Cells far from the block are not marked: the flags skip work.
-    const std::vector<uint8_t> flags = block.touched.download();
-    const long long marked = std::count(flags.begin(), flags.end(), uint8_t(1));
-    CHECK(marked > 0);
-    CHECK(marked < block.grid.cellCount() / 2);
 }
 
 TEST_CASE("a solid's Coulomb limit counts the walls' push that already resists the sliding", "[unit][wall]") {
