@@ -30,15 +30,23 @@ MM_INLINE auto mixtureOf(const MixtureView& mix) {
     else return PureMaterials{};
 }
 
-/// sum_m c_m,i property(materials[m]), or property(materials[material[i]]) without concentrations.
+/// sum_m c_m,i property(materials[m]), or property(materials[materialOfI]) without
+/// concentrations; for a loop that has read particle i's material already.
 template <class View, class Material, class Property>
-MM_INLINE float mixedProperty(const View& mix, const uint32_t* material, const Material* materials, uint32_t i,
+MM_INLINE float mixedProperty(const View& mix, uint32_t materialOfI, const Material* materials, uint32_t i,
                               Property property) {
-    if (!mix.concentration) return property(materials[material[i]]);
+    if (!mix.concentration) return property(materials[materialOfI]);
     const float* c = mix.concentration + i * uint32_t(mix.count);
     float sum = 0.0f;
     for (int m = 0; m < mix.count; ++m) sum += c[m] * property(materials[m]);
     return sum;
+}
+
+/// The same, reading particle i's material from `material` (a read the mixture leaves unused).
+template <class View, class Material, class Property>
+MM_INLINE float mixedProperty(const View& mix, const uint32_t* material, const Material* materials, uint32_t i,
+                              Property property) {
+    return mixedProperty(mix, material[i], materials, i, property);
 }
 
 }  // namespace mmsim

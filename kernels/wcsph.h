@@ -166,9 +166,8 @@ MM_INLINE void computeDensityRate(int i, const DensityRateArgs& a) {
         const uint32_t materialJ = a.material[j];
         const bool samePair = materialJ == materialI;
         if (!(samePair && mi.quadraticFitPairs)) divergence += Vj * dot(vi - a.velocity[j], grad);
-        const float ratioj = rhoj / (mixture.concentration ? mixedProperty(mixture, a.material, a.materials, j,
-                                                                           [](const WcsphMaterial& m) { return m.restDensity; })
-                                                           : a.materials[materialJ].restDensity);
+        const float ratioj =
+            rhoj / mixedProperty(mixture, materialJ, a.materials, j, [](const WcsphMaterial& m) { return m.restDensity; });
         // x_ji = -xij; rho_ji^H = rho0 g . x_ji / c0^2.
         const float rhoJI = mi.restDensity * (ratioj - ratioi) + hydrostatic * dot(a.gravity, xij);
         if (samePair) {
