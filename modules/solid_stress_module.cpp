@@ -140,18 +140,14 @@ void SolidStressModule::addForces(StepContext& ctx) {
     parallelFor<3>(ctx.backend, "solid_stress_force", n, MM_DEVICE_LAMBDA(int i) { addSolidStressForce(i, f); });
 }
 
-Module::StepBound SolidStressModule::maxTimeStep(const StepContext& ctx) const {
-    const int n = ctx.particles.size();
-    StepBound bound;
-    if (anyQuadraticFit_ && waveRate_.size() >= std::size_t(n)) {
-        const float rate = reduceMax(ctx.backend, waveRate_.data(), n);
-        if (rate > 0.0f) bound = {cfl_ * kSolidWaveStepFactor / rate, "quadratic_fit_waves"};
-    }
-    if (anyArtificialStress_ && artificialRate_.size() >= std::size_t(n)) {
-        const float rate = reduceMax(ctx.backend, artificialRate_.data(), n);
-        if (rate > 0.0f && cfl_ / rate < bound.dt) bound = {cfl_ / rate, "artificial_stress"};
-    }
-    return bound;
+std::vector<Module::RateBound> SolidStressModule::rateBounds(const StepContext& ctx) const {
+    const std::size_t n = std::size_t(ctx.particles.size());
+    std::vector<RateBound> bounds;
+    if (anyQuadraticFit_ && waveRate_.size() >= n)
+        bounds.push_back({waveRate_.data(), cfl_ * kSolidWaveStepFactor, "quadratic_fit_waves"});
+    if (anyArtificialStress_ && artificialRate_.size() >= n)
+        bounds.push_back({artificialRate_.data(), cfl_, "artificial_stress"});
+    return bounds;
 }
 
 Module::StepBound SolidStressModule::smallestTimeStep(const KernelParams& kernel) const {

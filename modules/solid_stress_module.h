@@ -30,7 +30,7 @@ public:
     /// After the pressures: the stress update, artificial stress.
     void computeState(StepContext& ctx) override;
     void addForces(StepContext& ctx) override;
-    StepBound maxTimeStep(const StepContext& ctx) const override;
+    std::vector<RateBound> rateBounds(const StepContext& ctx) const override;
     /// The artificial stress's bound with a pair closed to one point.
     StepBound smallestTimeStep(const KernelParams& kernel) const override;
     std::size_t scratchBytesPerParticle() const override;

@@ -28,8 +28,10 @@ void synchronize(Backend b);
 
 /// Stable ascending sort of (keys, values) pairs, in place; both backends give the same order.
 void sortPairs(Backend b, uint32_t* keys, uint32_t* values, int n);
-/// Largest element of data[0, n); -inf when n == 0. NaN anywhere makes the result NaN.
-float reduceMax(Backend b, const float* data, int n);
+/// The largest element of each of `count` arrays of n floats, into out[0, count): -inf when
+/// n == 0, NaN where the array holds one. All in one pass and one device round trip, as the
+/// step's limits are read together.
+void reduceMaxEach(Backend b, const float* const* arrays, int count, int n, float* out);
 
 /// Sets the CPU worker-thread count (0 = all hardware threads).
 void setCpuThreads(int threads);

@@ -142,17 +142,23 @@ void sortPairs(Backend b, uint32_t* keys, uint32_t* values, int n) {
         radixSortPairs(keys, values, n);
 }
 
-float reduceMax(Backend b, const float* data, int n) {
-    if (n <= 0) return -std::numeric_limits<float>::infinity();
-    const detail::PassClock clock(b, "reduce_max");
-    if (b == Backend::Cuda) return cuda::reduceMax(data, n);
-    float m = -std::numeric_limits<float>::infinity();
-    bool nan = false;
-    for (int i = 0; i < n; ++i) {
-        nan |= std::isnan(data[i]);
-        m = std::max(m, data[i]);
+void reduceMaxEach(Backend b, const float* const* arrays, int count, int n, float* out) {
+    if (count <= 0) return;
+    if (n <= 0) {
+        std::fill(out, out + count, -std::numeric_limits<float>::infinity());
+        return;
     }
-    return nan ? std::numeric_limits<float>::quiet_NaN() : m;
+    const detail::PassClock clock(b, "reduce_max");
+    if (b == Backend::Cuda) return cuda::reduceMaxEach(arrays, count, n, out);
+    for (int k = 0; k < count; ++k) {
+        float m = -std::numeric_limits<float>::infinity();
+        bool nan = false;
+        for (int i = 0; i < n; ++i) {
+            nan |= std::isnan(arrays[k][i]);
+            m = std::max(m, arrays[k][i]);
+        }
+        out[k] = nan ? std::numeric_limits<float>::quiet_NaN() : m;
+    }
 }
 
 namespace detail {

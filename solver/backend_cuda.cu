@@ -1,8 +1,11 @@
-// CUDA backend: device memory, CUB radix sort and reduction, launch checks.
+// CUDA backend: device memory, CUB radix sort, the step's max reductions, launch checks.
 #include <cuda_runtime.h>
 
+#include <cub/block/block_reduce.cuh>
 #include <cub/device/device_radix_sort.cuh>
-#include <cub/device/device_reduce.cuh>
+
+#include <algorithm>
+#include <cstring>
 
 #include <string>
 
@@ -31,8 +34,41 @@ struct Scratch {
         return ptr;
     }
 };
-Scratch sortScratch, reduceScratch;
-float* reduceResult = nullptr;
+Scratch sortScratch;
+
+/// Floats as unsigned keys of the same order, so that one atomicMax reduces them; a NaN becomes
+/// the largest key, so that it wins as in reduceMax's contract.
+__device__ unsigned orderedKey(float f) {
+    const unsigned u = __float_as_uint(f);
+    if (f != f) return 0xffffffffu;
+    return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+float fromOrderedKey(unsigned k) {
+    const unsigned u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+    float f;
+    std::memcpy(&f, &u, 4);
+    return f;
+}
+
+constexpr int kMaxArrays = 8;  // arrays of one launch; more take further launches
+constexpr int kReduceBlock = 256;
+struct MaxEachArrays {
+    const float* data[kMaxArrays];
+};
+
+/// blockIdx.y picks the array; each block reduces a grid-stride share and merges it atomically.
+__global__ void maxEachKernel(MaxEachArrays arrays, int n, unsigned* keys) {
+    const float* data = arrays.data[blockIdx.y];
+    unsigned key = 0;
+    for (int i = int(blockIdx.x * blockDim.x + threadIdx.x); i < n; i += int(gridDim.x * blockDim.x))
+        key = max(key, orderedKey(data[i]));
+    using Reduce = cub::BlockReduce<unsigned, kReduceBlock>;
+    __shared__ typename Reduce::TempStorage temp;
+    key = Reduce(temp).Reduce(key, [](unsigned a, unsigned b) { return max(a, b); });
+    if (threadIdx.x == 0) atomicMax(&keys[blockIdx.y], key);
+}
+unsigned* reduceKeys = nullptr;
 
 std::size_t alignUp(std::size_t v) { return (v + 255) / 256 * 256; }
 
@@ -95,14 +131,20 @@ void sortPairs(uint32_t* keys, uint32_t* values, int n) {
     }
 }
 
-float reduceMax(const float* data, int n) {
-    if (!reduceResult) check(cudaMalloc(&reduceResult, sizeof(float)), "reduce result");
-    std::size_t tempBytes = 0;
-    check(cub::DeviceReduce::Max(nullptr, tempBytes, data, reduceResult, n), "reduce size query");
-    check(cub::DeviceReduce::Max(reduceScratch.reserve(tempBytes), tempBytes, data, reduceResult, n), "reduce");
-    float result = 0.0f;
-    check(cudaMemcpy(&result, reduceResult, sizeof(float), cudaMemcpyDeviceToHost), "reduce copy");
-    return result;
+void reduceMaxEach(const float* const* arrays, int count, int n, float* out) {
+    if (!reduceKeys) check(cudaMalloc(&reduceKeys, sizeof(unsigned) * kMaxArrays), "reduce keys");
+    const int blocks = std::min((n + kReduceBlock - 1) / kReduceBlock, 256);
+    for (int first = 0; first < count; first += kMaxArrays) {
+        const int c = std::min(kMaxArrays, count - first);
+        MaxEachArrays a{};
+        for (int k = 0; k < c; ++k) a.data[k] = arrays[first + k];
+        check(cudaMemsetAsync(reduceKeys, 0, sizeof(unsigned) * c), "reduce keys reset");
+        maxEachKernel<<<dim3(unsigned(blocks), unsigned(c)), kReduceBlock>>>(a, n, reduceKeys);
+        check(cudaGetLastError(), "reduce_max");
+        unsigned keys[kMaxArrays];
+        check(cudaMemcpy(keys, reduceKeys, sizeof(unsigned) * c, cudaMemcpyDeviceToHost), "reduce copy");
+        for (int k = 0; k < c; ++k) out[first + k] = fromOrderedKey(keys[k]);
+    }
 }
 
 }  // namespace cuda

@@ -18,6 +18,6 @@ void copy(void* dst, const void* src, std::size_t bytes, CopyKind kind);
 void fillZero(void* dst, std::size_t bytes);
 void synchronize();
 void sortPairs(uint32_t* keys, uint32_t* values, int n);
-float reduceMax(const float* data, int n);
+void reduceMaxEach(const float* const* arrays, int count, int n, float* out);
 
 }  // namespace mmsim::cuda

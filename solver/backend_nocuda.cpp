@@ -19,7 +19,7 @@ void copy(void*, const void*, std::size_t, CopyKind) { unavailable(); }
 void fillZero(void*, std::size_t) { unavailable(); }
 void synchronize() {}
 void sortPairs(uint32_t*, uint32_t*, int) { unavailable(); }
-float reduceMax(const float*, int) { unavailable(); }
+void reduceMaxEach(const float* const*, int, int, float*) { unavailable(); }
 }  // namespace cuda
 
 namespace detail {

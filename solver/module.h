@@ -67,6 +67,14 @@ public:
     /// The largest time step this module's physics allows (viscous, elastic-wave), and the name
     /// of that bound, under which a run's summary counts the steps it set.
     virtual StepBound maxTimeStep(const StepContext&) const { return {}; }
+    /// A bound dt = numerator / max_i rate[i] over the particles' rates (1/s) of the last force
+    /// evaluation. The simulation reduces them with its own limits in one device round trip.
+    struct RateBound {
+        const float* rate;
+        float numerator;
+        const char* name;
+    };
+    virtual std::vector<RateBound> rateBounds(const StepContext&) const { return {}; }
     /// The shortest step maxTimeStep can come to in this scene whatever the motion, where the
     /// physics stiffens as the run goes (artificial stress where a pair in tension closes in):
     /// the other end of the cost estimate (driver/cost_estimate.h). Unbounded by default.

@@ -36,7 +36,7 @@ void ParticleStore::addField(const FieldSpec& spec) {
             throw Error(ErrorKind::SolverFailure, "field '" + spec.name + "' declared twice with different layouts");
         return;
     }
-    Field f{spec, DeviceArray<uint32_t>(backend_, std::size_t(capacity_) * spec.components)};
+    Field f{spec, DeviceArray<uint32_t>(backend_, std::size_t(capacity_) * spec.components), DeviceArray<uint32_t>(backend_, 0)};
     fields_.emplace(spec.name, std::move(f));
 }
 
@@ -60,31 +60,49 @@ void ParticleStore::resize(int count) {
             DeviceArray<uint32_t> grown(backend_, std::size_t(newCapacity) * c);
             copyDeviceToDevice(backend_, grown.data(), kv.second.data.data(), std::size_t(size_) * c * 4);
             kv.second.data = std::move(grown);
+            kv.second.spare.resize(0);  // the next permute allocates it at the new size
         }
         capacity_ = newCapacity;
     }
     size_ = count;
 }
 
+namespace {
+/// The fields one permute launch gathers; a scene with more takes further launches.
+constexpr int kGatherFields = 16;
+struct GatherFields {
+    const uint32_t* in[kGatherFields];
+    uint32_t* out[kGatherFields];
+    int components[kGatherFields];
+    int count;
+};
+}  // namespace
+
 void ParticleStore::permute(const uint32_t* permutation) {
     const int n = size_;
-    for (auto& kv : fields_) {
-        if (kv.second.spec.scratch) continue;
-        const int c = kv.second.spec.components;
-        const std::size_t words = std::size_t(capacity_) * std::size_t(c);
-        if (scratch_.size() < words) scratch_.resize(words);
-        const uint32_t* in = kv.second.data.data();
-        uint32_t* out = scratch_.data();
-        parallelFor(backend_, "permute", n * c, MM_DEVICE_LAMBDA(int w) {
-            const int i = w / c, k = w - i * c;
-            out[w] = in[std::size_t(permutation[i]) * c + k];
+    std::vector<Field*> state;
+    for (auto& kv : fields_)
+        if (!kv.second.spec.scratch) state.push_back(&kv.second);
+    for (std::size_t first = 0; first < state.size(); first += kGatherFields) {
+        GatherFields g{};
+        g.count = int(std::min<std::size_t>(kGatherFields, state.size() - first));
+        for (int k = 0; k < g.count; ++k) {
+            Field& f = *state[first + std::size_t(k)];
+            if (f.spare.size() < f.data.size()) f.spare.resize(f.data.size());
+            g.in[k] = f.data.data();
+            g.out[k] = f.spare.data();
+            g.components[k] = f.spec.components;
+        }
+        // One launch for all fields: a launch per field cost more than its gather at 1e5 particles.
+        parallelFor(backend_, "permute", n, MM_DEVICE_LAMBDA(int i) {
+            const std::size_t from = permutation[i];
+            for (int k = 0; k < g.count; ++k) {
+                const int c = g.components[k];
+                for (int w = 0; w < c; ++w) g.out[k][std::size_t(i) * c + w] = g.in[k][from * c + w];
+            }
         });
-        // The field takes the gathered buffer; its old one becomes the next gather target (buffers
-        // may then be larger than a field needs, never smaller).
-        DeviceArray<uint32_t> gathered(std::move(scratch_));
-        scratch_ = std::move(kv.second.data);
-        kv.second.data = std::move(gathered);
     }
+    for (Field* f : state) f->data.swap(f->spare);
 }
 
 void ParticleStore::uploadWords(const std::string& name, const std::vector<uint32_t>& words) {

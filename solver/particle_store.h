@@ -78,7 +78,7 @@ std::vector<FieldSpec> coreBoundaryFieldSpecs();
 
 class ParticleStore {
 public:
-    explicit ParticleStore(Backend backend) : backend_(backend), scratch_(backend, 0) {}
+    explicit ParticleStore(Backend backend) : backend_(backend) {}
 
     Backend backend() const { return backend_; }
     int size() const { return size_; }
@@ -137,6 +137,7 @@ private:
     struct Field {
         FieldSpec spec;
         DeviceArray<uint32_t> data;
+        DeviceArray<uint32_t> spare;  // the permute's gather target, then swapped with data (state fields)
     };
     void checkWidth(const std::string& name, std::size_t bytes) const;
 
@@ -144,7 +145,6 @@ private:
     int size_ = 0;
     int capacity_ = 0;
     std::map<std::string, Field> fields_;
-    DeviceArray<uint32_t> scratch_;  // gather target, swapped with each field in turn
 };
 
 /// The concentrations for kernels that mix material constants (23); empty (every particle

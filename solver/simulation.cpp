@@ -124,17 +124,22 @@ std::size_t Simulation::bytesPerParticle(const ActiveModule& m) {
 }
 
 std::size_t Simulation::estimateBytes(const SimulationSetup& s) {
-    std::size_t bytesPerParticleTotal = 0, wordsPerBoundary = 0;
-    for (const FieldSpec& f : coreFieldSpecs()) bytesPerParticleTotal += 4 * std::size_t(f.components);
+    std::size_t bytesPerParticleTotal = 0, stateWords = 0, wordsPerBoundary = 0;
+    for (const FieldSpec& f : coreFieldSpecs()) {
+        bytesPerParticleTotal += 4 * std::size_t(f.components);
+        stateWords += std::size_t(f.components);
+    }
     for (const FieldSpec& f : coreBoundaryFieldSpecs()) wordsPerBoundary += std::size_t(f.components);
     SimulationSetup cpu = s;
     cpu.backend = Backend::Cpu;  // module constructors may allocate; keep that off the GPU
     for (const ActiveModule& m : makeModules(cpu)) {
         bytesPerParticleTotal += bytesPerParticle(m);
+        for (const FieldSpec& f : m.particleFields)
+            if (!f.scratch) stateWords += std::size_t(f.components);
         for (const FieldSpec& f : m.spec->boundaryFields) wordsPerBoundary += std::size_t(f.components);
     }
-    // + 3 words of permute scratch, 2 of sort keys, 2 of time-step norms.
-    const std::size_t particleBytes = s.position.size() * (bytesPerParticleTotal + 7 * 4);
+    // + the permute's second buffer of every state field, 2 words of sort keys, 2 of time-step norms.
+    const std::size_t particleBytes = s.position.size() * (bytesPerParticleTotal + (stateWords + 4) * 4);
     const std::size_t boundaryBytes = s.boundaryPosition.size() * (wordsPerBoundary + 3 + 2) * 4;
     const double cell = s.supportRadius;
     const double cells = std::ceil((s.domainUpper.x - s.domainLower.x) / cell) *
@@ -200,9 +205,15 @@ float Simulation::chooseTimeStep() {
         accel[i] = isFinite(g) ? g : INFINITY;
         compression[i] = isFinite(e) ? e : INFINITY;
     });
-    const float vmax = std::max(0.0f, reduceMax(backend_, speed, n));
-    const float amax = std::max(0.0f, reduceMax(backend_, accel, n));
-    const float emax = reduceMax(backend_, compression, n);
+    const StepContext ctx = context(0.0f);
+    std::vector<Module::RateBound> rates;
+    for (const auto& m : modules_)
+        for (const Module::RateBound& r : m.module->rateBounds(ctx)) rates.push_back(r);
+    std::vector<const float*> arrays = {speed, accel, compression};
+    for (const Module::RateBound& r : rates) arrays.push_back(r.rate);
+    std::vector<float> maxima(arrays.size());
+    reduceMaxEach(backend_, arrays.data(), int(arrays.size()), n, maxima.data());
+    const float vmax = std::max(0.0f, maxima[0]), amax = std::max(0.0f, maxima[1]), emax = maxima[2];
     if (emax > stats_.maxCompression) stats_.maxCompression = emax;
     auto fail = [&](const std::string& what) {
         throw Error(ErrorKind::SolverFailure, "numerical failure at t = " + formatNumber(time_) + " s: " + what);
@@ -230,11 +241,12 @@ float Simulation::chooseTimeStep() {
     };
     take(limits_.cfl * h / (maxSignalSpeed_ + vmax), "cfl");
     if (amax > 0.0f) take(limits_.forceFactor * std::sqrt(h / amax), "force");
-    const StepContext ctx = context(0.0f);
     for (const auto& m : modules_) {
         const Module::StepBound b = m.module->maxTimeStep(ctx);
         take(b.dt, b.name);
     }
+    for (std::size_t k = 0; k < rates.size(); ++k)
+        if (maxima[3 + k] > 0.0f) take(rates[k].numerator / maxima[3 + k], rates[k].name);
     lastStepBound_ = bound;
     if (dt < limits_.dtMin)
         fail("the time step collapsed to " + formatNumber(dt) + " s (floor simulation.dt_min = " +

@@ -27,6 +27,7 @@ add_executable(mmsim_tests
   cost_estimate_test.cpp
   energy_test.cpp
   pass_timing_test.cpp
+  backend_test.cpp
   neighbour_probe.cpp
 )
 target_link_libraries(mmsim_tests PRIVATE mmsim_core Catch2::Catch2)
