@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cstring>
-
 #include <string>
 
 #include "solver/backend.h"
@@ -21,7 +20,7 @@ void check(cudaError_t err, const char* what) {
         throw Error(ErrorKind::SolverFailure, std::string("CUDA error in ") + what + ": " + cudaGetErrorString(err));
 }
 
-/// Scratch memory reused across calls: CUB's temporary storage and the sort's second buffers.
+/// Scratch memory reused across calls: the sort's temporary storage and second buffers.
 struct Scratch {
     void* ptr = nullptr;
     std::size_t bytes = 0;
@@ -37,7 +36,7 @@ struct Scratch {
 Scratch sortScratch;
 
 /// Floats as unsigned keys of the same order, so that one atomicMax reduces them; a NaN becomes
-/// the largest key, so that it wins as in reduceMax's contract.
+/// the largest key, so that it wins (reduceMaxEach's contract).
 __device__ unsigned orderedKey(float f) {
     const unsigned u = __float_as_uint(f);
     if (f != f) return 0xffffffffu;
@@ -68,7 +67,7 @@ __global__ void maxEachKernel(MaxEachArrays arrays, int n, unsigned* keys) {
     key = Reduce(temp).Reduce(key, [](unsigned a, unsigned b) { return max(a, b); });
     if (threadIdx.x == 0) atomicMax(&keys[blockIdx.y], key);
 }
-unsigned* reduceKeys = nullptr;
+unsigned* reduceKeys = nullptr;  // kMaxArrays keys on the device
 
 std::size_t alignUp(std::size_t v) { return (v + 255) / 256 * 256; }
 
