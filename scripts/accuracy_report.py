@@ -38,6 +38,16 @@ CASES = {
                       "the linearised rate L k^2 (chi / 2 - 1 - xi^2 k^2 / 2) of one mode, its box's core, 0.1 s"),
 }
 
+# What a reader needs beside a case's numbers.
+NOTES = {
+    "dam_break": "The front moves away from the experiment as the spacing shrinks, towards the lead of a "
+                 "free-slip floor (README, Validation): the floor's friction acts in a layer a spacing thick.",
+    "column_a0.9": "A granular front amplifies rounding: a run's run-out differs by about 5 % between the "
+                   "backends at 8 mm (README, Validation), so an order fitted over three spacings is loose; "
+                   "at CFL 0.2 the column runs out shorter than at 0.4 on both backends.",
+    "column_a2.0": "As for a = 0.9: orders fitted over three spacings are loose.",
+}
+
 
 def load():
     runs = []
@@ -142,6 +152,7 @@ def main():
         image = plot(case, title, series)
         out += [f"## {title}", "", f"Against {reference}. Error: {mine[0]['error_name']}"
                 f"{'' if mine[0]['unit'] == '1' else ' (' + mine[0]['unit'] + ')'}.", "",
+                *([NOTES[case], ""] if case in NOTES else []),
                 f"![{title}]({image})", ""]
         for (backend, device, cfl), points in sorted(series.items(), key=lambda kv: (kv[0][0], kv[0][1], -kv[0][2])):
             bought = what_halving_buys(points)
