@@ -126,6 +126,12 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         throw Error(ErrorKind::CannotCreateOutput, options.outputDir + ": cannot create the output folder: " + ec.message());
 
     const auto start = std::chrono::steady_clock::now();
+    // run.json records the wall time however the run ends: its last frame, a signal or a failure.
+    struct WallClock {
+        RunResult& result;
+        std::chrono::steady_clock::time_point start;
+        ~WallClock() { result.wallSeconds = secondsSince(start); }
+    } wallClock{result, start};
     const std::string sceneJson = scene.resolved.dump();
     result.sceneHash = sceneHash(sceneJson);
     const OutputLock lock(options.outputDir);
@@ -173,6 +179,15 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
     };
     const double massAtStart = totalMass(), removedAtStart = sim.stats().removedMass;
     FrameWriter writer;
+    // Waits for the writer, then records what the run moved and what its output cost.
+    auto finishOutput = [&] {
+        writer.finish();
+        result.stats = sim.stats();
+        const double removedInRun = sim.stats().removedMass - removedAtStart;
+        result.massRelativeChange = massAtStart > 0.0 ? (totalMass() + removedInRun - massAtStart) / massAtStart : 0.0;
+        result.writeSeconds = writer.busySeconds();
+        result.waitSeconds = writer.blockedSeconds();
+    };
     // A checkpoint goes through the writer after the frames before it, so that a checkpoint on
     // disk means its frames are too. All are kept: --frames A-B --resume starts from the newest
     // at or before A.
@@ -257,7 +272,7 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
             // A signal: the state between frames goes into the checkpoint of the last frame
             // written; a resume steps on from it exactly as this run would have.
             writeCheckpointAfter(frame - 1);
-            writer.finish();
+            finishOutput();
             throw Error(ErrorKind::Interrupted, "stopped by a signal at t = " + std::to_string(sim.time()) +
                                                    " s; checkpoint written, rerun with --resume to continue");
         }
@@ -278,14 +293,8 @@ void runScene(const Scene& scene, const RunOptions& options, RunResult& result) 
         if (options.onFrame) options.onFrame(progress);
     }
     if (lastCheckpoint != lastFrame && lastFrame > startFrame) writeCheckpointAfter(lastFrame);
-    writer.finish();  // the run ends only when the last frame is on disk
+    finishOutput();  // the run ends only when the last frame is on disk
     if (scene.output.particles && scene.output.xdmf) result.files.push_back(xdmfPath);
-    result.stats = sim.stats();
-    const double removedInRun = sim.stats().removedMass - removedAtStart;
-    result.massRelativeChange = massAtStart > 0.0 ? (totalMass() + removedInRun - massAtStart) / massAtStart : 0.0;
-    result.wallSeconds = secondsSince(start);
-    result.writeSeconds = writer.busySeconds();
-    result.waitSeconds = writer.blockedSeconds();
 }
 
 }  // namespace mmsim

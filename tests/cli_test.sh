@@ -156,6 +156,8 @@ same_as_whole "$work/part" "resume after --frames 0-7"
 pid=$!; sleep 1; kill -TERM $pid; wait $pid; rc=$?
 [ "$rc" -eq 75 ] || { echo "FAIL: SIGTERM gave exit $rc, expected 75"; failures=$((failures + 1)); }
 grep -q '"exit_code": 75' "$work/term/run.json" || { echo "FAIL: run.json does not record exit 75"; failures=$((failures + 1)); }
+grep -Eq '"wall_s": [1-9]|"wall_s": 0\.[0-9]*[1-9]' "$work/term/run.json" ||
+  { echo "FAIL: run.json of the stopped run records no wall time"; failures=$((failures + 1)); }
 expect 0 "--resume after SIGTERM" -- "$mmsim" run "$work/small.json" -o "$work/term" "${S[@]}" --resume
 same_as_whole "$work/term" "resume after SIGTERM mid-frame"
 
