@@ -41,7 +41,7 @@ CASES = {
 # What a reader needs beside a case's numbers.
 NOTES = {
     "dam_break": "The front moves away from the experiment as the spacing shrinks, towards the lead of a "
-                 "free-slip floor (README, Validation): the floor's friction acts in a layer a spacing thick.",
+                 "free-slip floor (README, Validation).",
     "column_a0.9": "A granular front amplifies rounding: a run's run-out differs by about 5 % between the "
                    "backends at 8 mm (README, Validation), so an order fitted over three spacings is loose; "
                    "at CFL 0.2 the column runs out shorter than at 0.4 on both backends.",
