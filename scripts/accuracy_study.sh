@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Error against run time: runs the validation cases of the study (the [.study] test cases, each
 # on a ladder of spacings, each half the last, and where the CFL sets the step two CFL factors)
-# on one backend, and keeps one JSON line per run in docs/accuracy/study_<backend>.jsonl (a
-# case's earlier lines there are replaced); then scripts/accuracy_report.py rewrites ACCURACY.md
-# and docs/images/accuracy_<case>.png from every series kept.
+# on one backend, and keeps one JSON line per run in docs/accuracy/study_<backend>.jsonl as the
+# run ends (a case's earlier lines there are replaced); then scripts/accuracy_report.py rewrites
+# ACCURACY.md and docs/images/accuracy_<case>.png from every series kept.
 #   scripts/accuracy_study.sh [cpu|cuda] [TESTS_BINARY]     (default: cpu, build/tests/mmsim_tests)
 # Environment: STUDY_CASES (default: all eight below), LEVELS (the ladder's length for every
 # case; by default 4 on a GPU, 3 for the columns, and on the CPU what this 2-core class of
@@ -23,24 +23,37 @@ declare -A name=([conduction]="study: conduction*" [stefan]="study: Stefan*" [hy
 declare -A cpu_levels=([conduction]=4 [stefan]=4 [hydrostatic]=2 [dam_break]=2 [cantilever]=2 [column]=1
                        [rotating_cube]=2 [cahn_hilliard]=3)
 declare -A gpu_levels=([column]=3)
+# Keeps each run as it ends, so that a study stopped part way (a job's time limit) loses no
+# finished run: a case's earlier runs on this backend go at its first new one (column_a0.9 and
+# column_a2.0 each at its own), and each new run is stamped with the date and commit.
+merge=$(cat <<'PY'
+import datetime, json, os, sys
+path, commit = sys.argv[1:]
+stamp = {"date": datetime.date.today().isoformat(), "commit": commit}
+lines = [l for l in open(path) if l.strip()]
+renewed = set()
+for line in sys.stdin:
+    if not line.strip():
+        continue
+    run = {**json.loads(line), **stamp}
+    if run["case"] not in renewed:
+        renewed.add(run["case"])
+        lines = [l for l in lines if json.loads(l)["case"] != run["case"]]
+    lines.append(json.dumps(run, sort_keys=True) + "\n")
+    with open(path + ".tmp", "w") as f:
+        f.writelines(lines)
+    os.replace(path + ".tmp", path)
+    print(line, end="", flush=True)
+if not renewed:
+    print("accuracy_study: the case printed no runs", file=sys.stderr)
+    sys.exit(70)
+PY
+)
 for case in ${STUDY_CASES:-conduction stefan cahn_hilliard hydrostatic dam_break cantilever rotating_cube column}; do
   [ -n "${name[$case]:-}" ] || { echo "accuracy_study: no case '$case' (${!name[*]})" >&2; exit 64; }
   levels=${LEVELS:-$([ "$backend" = cuda ] && echo "${gpu_levels[$case]:-4}" || echo "${cpu_levels[$case]}")}
   echo "== $case: $levels spacings on $backend"
-  runs=$(mktemp)
   MMSIM_TEST_BACKEND=$backend MMSIM_STUDY_LEVELS=$levels "$tests" "${name[$case]}" |
-    sed -un 's/^study: //p' | tee "$runs"
-  [ -s "$runs" ] || { echo "accuracy_study: $case printed no runs" >&2; exit 70; }
-  # Replace the case's earlier runs on this backend; stamp the new ones with the date and commit.
-  /usr/bin/python3 - "$out" "$case" "$commit" "$runs" <<'PY'
-import datetime, json, sys
-path, case, commit, runs = sys.argv[1:]
-mine = lambda name: name == case or name.startswith(case + "_")  # column: column_a0.9, column_a2.0
-kept = [l for l in open(path) if l.strip() and not mine(json.loads(l)["case"])]
-stamp = {"date": datetime.date.today().isoformat(), "commit": commit}
-new = [json.dumps({**json.loads(l), **stamp}, sort_keys=True) + "\n" for l in open(runs) if l.strip()]
-open(path, "w").writelines(kept + new)
-PY
-  rm -f "$runs"
+    sed -un 's/^study: //p' | /usr/bin/python3 -c "$merge" "$out" "$commit"
 done
 [ "${REPORT:-1}" = 0 ] || /usr/bin/python3 scripts/accuracy_report.py
